@@ -26,9 +26,14 @@
 #    none). The OUTPUT list below follows that rule exactly, so no phantom outputs exist that
 #    would make the command re-run on every build.
 #
+#  * Every generated default constructor re-registers the file's TypeObjects (~12 us per
+#    message); cmake/UuvIdlRegisterOnce.cmake rewrites that call, right after generation, so
+#    it runs once per process.
+#
 # Generated code never lands in the source tree and is compiled without ${UUV_WARNINGS}; its
 # include directory is exported as SYSTEM so that our -Werror targets can include it.
 include_guard(GLOBAL)
+set(UUV_IDL_ONCE_SCRIPT "${CMAKE_CURRENT_LIST_DIR}/UuvIdlRegisterOnce.cmake")
 
 function(uuv_generate_idl)
   cmake_parse_arguments(G "" "TARGET;IDL_DIR;INCLUDE_PREFIX" "IDLS" ${ARGN})
@@ -54,6 +59,7 @@ function(uuv_generate_idl)
   set(outputs "")
   set(sources "")
   set(depends "")
+  set(once_files "")
   foreach(idl IN LISTS G_IDLS)
     get_filename_component(idl_path "${idl}" ABSOLUTE BASE_DIR "${idl_dir}")
     if(NOT EXISTS "${idl_path}")
@@ -87,6 +93,9 @@ function(uuv_generate_idl)
       list(APPEND files "${gen_dir}/${stem}PubSubTypes.h" "${gen_dir}/${stem}PubSubTypes.cxx")
     endif()
     list(APPEND outputs ${files})
+    if(struct_lines)
+      list(APPEND once_files "${gen_dir}/${stem}.cxx")
+    endif()
     foreach(f IN LISTS files)
       if(f MATCHES "\\.cxx$")
         list(APPEND sources "${f}")
@@ -101,7 +110,8 @@ function(uuv_generate_idl)
     COMMAND "${CMAKE_COMMAND}" -E make_directory "${gen_dir}"
     COMMAND "${UUV_FASTDDSGEN_EXECUTABLE}" -replace -typeobject -cs -d "${gen_dir}" -I "${idl_dir}"
             ${idl_paths}
-    DEPENDS ${depends}
+    COMMAND "${CMAKE_COMMAND}" "-DFILES=${once_files}" -P "${UUV_IDL_ONCE_SCRIPT}"
+    DEPENDS ${depends} "${UUV_IDL_ONCE_SCRIPT}"
     WORKING_DIRECTORY "${idl_dir}"
     COMMENT "fastddsgen: generating ${G_TARGET} from ${idl_names}"
     VERBATIM)
