@@ -1,7 +1,8 @@
 # UUV depth-control stack in containers: one service per process, one image (Dockerfile).
-# Default transport: host network + host IPC, so the services use Fast DDS shared memory with
-# each other (and with processes on the host) and UDP multicast discovery on the host's
-# interfaces, exactly like `uuv_launch configs/launch/sim.yaml`.
+# Default transport: host network, UDPv4 (configs/dds/profiles.xml: no shared memory, it does
+# not recover from kill -9 + restart in Fast DDS 2.9.1) and UDP multicast discovery on the
+# host's interfaces, exactly like `uuv_launch configs/launch/sim.yaml`. Host IPC stays on so a
+# profiles file with shared memory also works.
 #
 #   docker compose -f docker/compose.yaml --profile sim up \
 #       --abort-on-container-exit --exit-code-from mission_planner     # the demo mission

@@ -24,13 +24,31 @@
   <profiles>
 
     <!--
-      Participant. The only change from the defaults is liveliness of the participant itself:
-      leaseDuration 3 s (default 20 s) with an announcement every 1 s (default 3 s), so a
-      crashed peer is dropped, and its writers unmatched, within ~3 s instead of 20 s. In 2.9
-      an alive AUTOMATIC writer of another participant can mask a dead one until this lease
-      expires, so the short lease bounds how long a failsafe can be masked. Three announcements
-      fit in one lease, so a single lost announcement does not drop a live peer.
-      Transports stay the defaults (UDPv4 + shared memory), discovery stays SIMPLE multicast.
+      Transport: UDPv4 only (loopback included), no shared memory.
+      Fast DDS 2.9.1's shared-memory transport does not reliably recover when a process is
+      killed (kill -9, a crash, power loss of a payload computer) and restarted: its port
+      segments outlive the process, and the restarted controller sometimes never received the
+      setpoint writer's discovery data (its reader stayed unmatched while the writer reported
+      a match), so it stayed IDLE. Measured here with 20-25 kill -9 / restart cycles per
+      transport (tests/e2e kill_controller scenario): SHM 1-16 failures and 3-5 s to tracking, UDP 0
+      failures and 2.2-2.8 s (bounded by the 3 s lease below). Cf. eProsima/Fast-DDS#2057,
+      #2811, #5053. UDP over loopback was also faster in the bare ping-pong of `make bench`.
+      To try SHM anyway on one host: delete <userTransports> and <useBuiltinTransports> below.
+    -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>uuv_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <!--
+      Participant. Liveliness of the participant itself: leaseDuration 3 s (default 20 s)
+      with an announcement every 1 s (default 3 s), so a crashed peer is dropped, and its
+      writers unmatched, within ~3 s instead of 20 s. In 2.9 an alive AUTOMATIC writer of
+      another participant can mask a dead one until this lease expires, so the short lease
+      bounds how long a failsafe can be masked. Three announcements fit in one lease, so a
+      single lost announcement does not drop a live peer. Discovery stays SIMPLE multicast.
       is_default_profile: participants created with default QoS (tools, tests) get it too.
     -->
     <participant profile_name="uuv_participant" is_default_profile="true">
@@ -48,6 +66,10 @@
             </leaseAnnouncement>
           </discovery_config>
         </builtin>
+        <userTransports>
+          <transport_id>uuv_udp</transport_id>
+        </userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 

@@ -1,13 +1,12 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
-  UDP-only variant of profiles.xml (Fast DDS 2.9) for deployments where shared memory can not
-  be used: containers on a bridge network (no common /dev/shm), several hosts, network
-  namespaces. Used by docker/compose.udp.yaml and tests/e2e/e2e_multihost.py.
+  Multi-host variant of profiles.xml (Fast DDS 2.9), UDPv4 only like it, written as a template:
+  the marker below takes an interface whitelist (pin the stack to one interface), and the
+  comment explains the discovery server. Used for containers on a bridge network, several
+  hosts, network namespaces. Used by docker/compose.udp.yaml and tests/e2e/e2e_multihost.py.
 
-  Differences from profiles.xml, ONLY in the participant profile "uuv_participant":
-  * <useBuiltinTransports>false</useBuiltinTransports>: no shared-memory transport, no
-    default UDPv4 transport;
-  * one user UDPv4 transport "uuv_udp": data and discovery go over UDP only.
+  Differences from profiles.xml: none in the QoS; the participant's transport carries the
+  marker below.
   * Interface whitelist: none here (all interfaces of the host / container / namespace). To
     pin the stack to one interface, add inside the transport descriptor, at the marker
     comment below:  <interfaceWhiteList><address>10.231.0.1</address></interfaceWhiteList>

@@ -17,8 +17,8 @@
 # the controller holds depth (FAILSAFE_NO_SETPOINT; --on-setpoint-loss surface: 0 N instead); commands lost -> the driver outputs
 # neutral thrust; sensor dropout -> no states -> the controller commands 0 N.
 #
-# Across hosts use configs/dds/profiles_udp.xml (UDP only) or keep profiles.xml (UDPv4 + SHM,
-# multicast discovery: fine on one LAN). No stop_when: runs until Ctrl-C / SIGTERM.
+# profiles.xml is UDPv4 only with multicast discovery (fine on one LAN); to pin the stack to one
+# interface or use a discovery server, see configs/dds/profiles_udp.xml. No stop_when: runs until Ctrl-C / SIGTERM.
 domain_id: 42
 vehicle_id: seamor-1
 vehicle: ../vehicles/seamor.yaml

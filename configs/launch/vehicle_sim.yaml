@@ -6,7 +6,7 @@
 domain_id: 42
 vehicle_id: seamor-1
 vehicle: ../vehicles/seamor.yaml
-profiles: ../dds/profiles.xml       # across hosts without SHM: ../dds/profiles_udp.xml
+profiles: ../dds/profiles.xml       # one interface / discovery server: ../dds/profiles_udp.xml
 clock: realtime
 control_rate_hz: 100
 
