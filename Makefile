@@ -54,7 +54,7 @@ demo: build
 	@$(BUILD)/bin/uuv_plot recordings/latest.mcap -o $(BUILD)/figures && echo "figures: $(BUILD)/figures/leg_*.png"
 
 bench: deps
-	cmake -S . -B $(BUILD)-bench -DCMAKE_BUILD_TYPE=Release -DUUV_BUILD_BENCH=ON -DUUV_BUILD_TESTS=OFF $(CMAKE_FLAGS)
+	cmake -S . -B $(BUILD)-bench -DCMAKE_BUILD_TYPE=Release -DUUV_BUILD_BENCH=ON -DUUV_BUILD_TESTS=OFF -DUUV_BUILD_DDS=ON $(CMAKE_FLAGS)
 	cmake --build $(BUILD)-bench -j$(JOBS)
 	$(BUILD)-bench/bin/bench_core --benchmark_color=false
 	python3 bench/loop_bench.py --bin $(BUILD)-bench/bin --repo . --json $(BUILD)-bench/loop_bench.json

@@ -8,6 +8,9 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <optional>
+#include <thread>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -18,6 +21,7 @@
 #include "uuv/dds/publisher.hpp"
 #include "uuv/dds/signals.hpp"
 #include "uuv/dds/subscriber.hpp"
+#include "uuv/service/realtime.hpp"
 
 
 using Clock = std::chrono::steady_clock;
@@ -45,7 +49,16 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration)->check(CLI::Range(0.1, 3600.0));
   app.add_option("--deadline-periods", deadline_periods);
   app.add_option("--report", report, "JSON result (ping side)");
+  int rt_priority = 0;
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal), as the services'")
+      ->check(CLI::Range(0, 99));
   CLI11_PARSE(app, argc, argv);
+  if (rt_priority > 0) {
+    if (const std::string why = uuv::service::apply_realtime(rt_priority); !why.empty()) {
+      std::fprintf(stderr, "pingpong: --rt-priority %d: %s\n", rt_priority, why.c_str());
+      return 1;
+    }
+  }
   uuv::dds::install_shutdown_handlers();
 
   const auto period = std::chrono::nanoseconds(static_cast<long>(1e9 / rate));
@@ -54,20 +67,32 @@ int main(int argc, char** argv) {
   uuv::dds::Participant p(uuv::dds::ParticipantOptions{domain, profiles, std::string(uuv::dds::kParticipantProfile), "pingpong-" + role});
 
   if (role == "echo") {
-    uuv::dds::Subscriber<uuv::msg::VehicleState> in(p, eo);
-    uuv::dds::Publisher<uuv::msg::ThrustCommand> out(p, eo);
+    // Answers each state inside the reader's DDS listener, like the controller's default
+    // --dispatch listener: one thread wake-up per state, no work beyond copying the stamps
+    // back. Scratch messages are constructed once.
     uuv::msg::ThrustCommand cmd;
-    while (!uuv::dds::shutdown_requested()) {
-      if (!in.wait(std::chrono::milliseconds(200))) continue;
-      while (auto s = in.take_latest()) {
-        cmd.vehicle_id(s->vehicle_id());
-        cmd.state_seq(s->seq());
-        cmd.state_step_k(s->step_k());
-        cmd.state_stamp_ns(s->stamp_ns());
+    uuv::msg::VehicleState st;
+    std::optional<uuv::dds::Publisher<uuv::msg::ThrustCommand>> out;
+    std::optional<uuv::dds::Subscriber<uuv::msg::VehicleState>> in;
+    std::atomic<bool> ready{false};
+    out.emplace(p, eo);
+    in.emplace(p, eo, [&] {
+      if (!ready.load(std::memory_order_acquire)) return;
+      eprosima::fastdds::dds::SampleInfo info;
+      while (in->native()->take_next_sample(&st, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        cmd.vehicle_id(st.vehicle_id());
+        cmd.state_seq(st.seq());
+        cmd.state_step_k(st.step_k());
+        cmd.state_stamp_ns(st.stamp_ns());
         cmd.seq(cmd.seq() + 1);
-        out.write(cmd);
+        out->write(cmd);
       }
-    }
+    });
+    ready.store(true, std::memory_order_release);
+    while (!uuv::dds::shutdown_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    ready.store(false, std::memory_order_release);
+    in.reset();  // detach the listener before what it uses goes
     return 0;
   }
 
@@ -78,32 +103,50 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Every answer counts, also one that arrives after the next state was sent (the stack's
+  // latency at the simulator counts those too): send times are kept per sequence number and
+  // an answer is matched to its state by state_seq, whenever it arrives.
   std::vector<double> rtt_us;
   const long n = static_cast<long>(duration * rate);
   rtt_us.reserve(static_cast<std::size_t>(n));
+  std::vector<Clock::time_point> sent(static_cast<std::size_t>(n) + 1);
+  std::vector<char> answered(static_cast<std::size_t>(n) + 1, 0);
   uuv::msg::VehicleState s;
   s.vehicle_id("bench");
-  long lost = 0;
+  uuv::msg::ThrustCommand c;
+  eprosima::fastdds::dds::SampleInfo info;
+  constexpr long kWarmup = 10;
+  auto drain = [&] {
+    while (in.native()->take_next_sample(&c, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      const auto now = Clock::now();
+      if (!info.valid_data) continue;
+      const auto q = static_cast<long>(c.state_seq());
+      if (q < 1 || q > n || answered[static_cast<std::size_t>(q)]) continue;
+      answered[static_cast<std::size_t>(q)] = 1;
+      if (q > kWarmup)
+        rtt_us.push_back(std::chrono::duration<double, std::micro>(now - sent[static_cast<std::size_t>(q)]).count());
+    }
+  };
   auto next = Clock::now();
   for (long k = 0; k < n && !uuv::dds::shutdown_requested(); ++k) {
     next += period;
+    const auto q = static_cast<std::size_t>(k + 1);
     s.seq(static_cast<uint64_t>(k + 1));
     s.step_k(static_cast<uint64_t>(k));
     s.stamp_ns(k * period.count());
-    const auto t0 = Clock::now();
+    sent[q] = Clock::now();
     out.write(s);
-    bool got = false;
-    while (!got && Clock::now() < next) {
-      if (!in.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(next - Clock::now()))) break;
-      while (auto c = in.take_latest())
-        if (c->state_seq() == s.seq()) {
-          got = true;
-          if (k >= 10) rtt_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-        }
+    while (Clock::now() < next) {
+      if (in.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(next - Clock::now()))) drain();
     }
-    if (!got && k >= 10) ++lost;
-    std::this_thread::sleep_until(next);
+    drain();
   }
+  const auto grace = Clock::now() + std::chrono::milliseconds(200);  // stragglers
+  while (Clock::now() < grace) {
+    if (in.wait(std::chrono::milliseconds(20))) drain();
+  }
+  long lost = 0;
+  for (long q = kWarmup + 1; q <= n; ++q) lost += answered[static_cast<std::size_t>(q)] ? 0 : 1;
   const double p50 = pct(rtt_us, 0.5), p99 = pct(rtt_us, 0.99), mx = pct(rtt_us, 1.0);
   std::printf("pingpong %g Hz %g s: rtt p50 %.1f us  p99 %.1f us  max %.1f us  (%zu samples, %ld lost)\n",
               rate, duration, p50, p99, mx, rtt_us.size(), lost);

@@ -27,10 +27,21 @@ SERVICES = [("plant_simulator", "uuv_plant_simulator"), ("thruster_driver", "uuv
             ("mission_planner", "uuv_mission_planner")]
 
 
+# SCHED_FIFO priorities with --rt (the order a vehicle would use: the state -> command path
+# first). The bare ping-pong gets the top priority on both sides, so the ratio compares like
+# with like.
+RT_PRIORITY = {"plant_simulator": 80, "controller": 80, "thruster_driver": 70,
+               "trajectory_generator": 60, "mission_planner": 50, "pingpong": 80}
+
+
+def rt_args(args, name):
+    return ["--rt-priority", str(RT_PRIORITY[name])] if args.rt else []
+
+
 def pingpong(args, rate, duration, tmp, domain):
     exe = os.path.join(args.bin, "uuv_dds_pingpong")
     prof = os.path.join(args.repo, "configs/dds/profiles.xml")
-    common = ["--domain", str(domain), "--profiles", prof, "--rate", str(rate)]
+    common = ["--domain", str(domain), "--profiles", prof, "--rate", str(rate)] + rt_args(args, "pingpong")
     echo = subprocess.Popen([exe, "--role", "echo"] + common, stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
     report = os.path.join(tmp, f"ping_{rate}.json")
@@ -53,7 +64,7 @@ def stack(args, rate, duration, tmp, domain):
         for name, exe in SERVICES:
             rep = os.path.join(tmp, f"{name}_{rate}.json")
             reports[name] = rep
-            extra = ["--report", rep]
+            extra = ["--report", rep] + rt_args(args, name)
             if name == "thruster_driver":
                 extra += ["--arm", "--arm-delay", "0.2"]
             if name == "mission_planner":
@@ -79,7 +90,12 @@ def main():
     ap.add_argument("--duration", type=float, default=10.0, help="seconds per run at 100 Hz")
     ap.add_argument("--duration-1k", type=float, default=60.0, help="seconds per run at 1 kHz")
     ap.add_argument("--json", help="write all results here")
+    ap.add_argument("--rt", choices=("auto", "on", "off"), default="auto",
+                    help="real-time scheduling (--rt-priority) of every process: auto = on as root")
     args = ap.parse_args()
+    args.rt = args.rt == "on" or (args.rt == "auto" and os.geteuid() == 0)
+    print("scheduling:", "SCHED_FIFO " + ", ".join(f"{k} {v}" for k, v in RT_PRIORITY.items())
+          if args.rt else "normal (SCHED_OTHER); --rt on needs root or CAP_SYS_NICE", flush=True)
     tmp = tempfile.mkdtemp(prefix="uuv-bench-")
     results = {}
     ok = True

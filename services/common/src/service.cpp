@@ -12,6 +12,7 @@
 #include "uuv/config/vehicle_config.hpp"
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/signals.hpp"
+#include "uuv/service/realtime.hpp"
 
 namespace uuv::service {
 
@@ -57,6 +58,7 @@ int run(int argc, char** argv, const std::string& name, const AddOptions& add, c
   ctx.vehicle_file = UUV_DEFAULT_VEHICLE;
   ctx.profiles_file = UUV_DDS_PROFILES_FILE;
   std::string clock = "realtime", level = "info";
+  int rt_priority = 0;
   CLI::App app{"uuv " + name};
   app.add_option("--domain", ctx.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--vehicle-id", ctx.vehicle_id, "vehicle id (the DDS instance key)");
@@ -69,6 +71,10 @@ int run(int argc, char** argv, const std::string& name, const AddOptions& add, c
       ->check(CLI::Range(1.0, 100.0));
   app.add_option("--log-level", level, "trace | debug | info | warn | error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  app.add_option("--rt-priority", rt_priority,
+                 "SCHED_FIFO priority of the service and its DDS threads, 1..99 (0 = normal "
+                 "scheduling); needs root or CAP_SYS_NICE, otherwise a warning")
+      ->check(CLI::Range(0, 99));
   if (add) add(app);
   try {
     app.parse(argc, argv);
@@ -92,6 +98,13 @@ int run(int argc, char** argv, const std::string& name, const AddOptions& add, c
   } catch (const config::ConfigError& e) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
     return 2;
+  }
+  if (rt_priority > 0) {
+    // Before the body creates its participant: the DDS threads inherit the policy.
+    if (const std::string why = apply_realtime(rt_priority); why.empty())
+      ctx.log->info("real-time scheduling: SCHED_FIFO priority {}", rt_priority);
+    else
+      ctx.log->warn("--rt-priority {}: {}; running with normal scheduling", rt_priority, why);
   }
   try {
     dds::install_shutdown_handlers();
