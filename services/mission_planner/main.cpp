@@ -64,14 +64,12 @@ std::uint32_t default_goal_id_base() {
 
 /// Periodic-class endpoint options (see services/controller/main.cpp for the lockstep
 /// deadline rule). This service only reads them.
-dds::EndpointOptions periodic_reader(const service::Context& ctx) {
+/// The planner only watches the periodic streams (progress, leg reports): its readers drive no
+/// failsafe, so they request no deadline (saves the per-sample deadline timer restarts).
+dds::EndpointOptions monitor_reader(const service::Context& ctx) {
   dds::EndpointOptions o;
-  const std::chrono::nanoseconds d(ctx.deadline_ns());
-  o.deadline = d;
-  if (ctx.clock == service::Clock::Lockstep) {
-    o.qos = dds::QosClass::kPeriodicLockstep;
-    o.deadline = std::max<std::chrono::nanoseconds>(d, std::chrono::seconds(1));
-  }
+  o.deadline = dds::kNoDeadline;
+  if (ctx.clock == service::Clock::Lockstep) o.qos = dds::QosClass::kPeriodicLockstep;
   return o;
 }
 
@@ -115,7 +113,6 @@ std::string json_number(double v) {
 struct Result {
   std::string outcome;  ///< completed | failed | interrupted | error
   std::string failure;
-  std::uint64_t missed_requested = 0;  ///< periodic readers' deadline misses while states flowed
   double duration_s = 0;
 };
 
@@ -151,9 +148,7 @@ void write_report(const std::string& path, const service::Context& ctx, const st
         json_number(rep.u_max_n).c_str(), json_number(rep.energy_j).c_str(),
         rep.done ? "true" : "false");
   }
-  std::fprintf(f, "%s],\n  \"deadline_missed_requested\": %llu,\n  \"duration_s\": %.6f,\n",
-               legs.empty() ? "" : "\n  ", static_cast<unsigned long long>(r.missed_requested),
-               r.duration_s);
+  std::fprintf(f, "%s],\n  \"duration_s\": %.6f,\n", legs.empty() ? "" : "\n  ", r.duration_s);
   std::fprintf(f, "  \"cpu_s\": %.6f,\n  \"rss_bytes\": %ld\n}\n", service::cpu_seconds(),
                service::resident_bytes());
   std::fclose(f);
@@ -216,10 +211,10 @@ int run_planner(service::Context& ctx, const Args& a) {
   dds::Publisher<msg::DepthGoal> goal_out(part);     // command_state
   dds::Subscriber<msg::GoalStatus> status_in(part);  // command_state
   DataWakeup wake;  // declared before the reader whose callback uses it
-  dds::Subscriber<msg::VehicleState> state_in(part, periodic_reader(ctx),
+  dds::Subscriber<msg::VehicleState> state_in(part, monitor_reader(ctx),
                                               [&wake] { wake.notify(); });
-  dds::Subscriber<msg::DepthSetpoint> sp_in(part, periodic_reader(ctx));
-  dds::Subscriber<msg::ThrustCommand> cmd_in(part, periodic_reader(ctx));
+  dds::Subscriber<msg::DepthSetpoint> sp_in(part, monitor_reader(ctx));
+  dds::Subscriber<msg::ThrustCommand> cmd_in(part, monitor_reader(ctx));
 
   ctx.log->info("mission '{}' ({}): {} legs, goal ids {}..{}, {} clock", spec.name, spec.file,
                 spec.legs.size(), id_base, id_base + spec.legs.size() - 1,
@@ -253,7 +248,6 @@ int run_planner(service::Context& ctx, const Args& a) {
   msg::DepthSetpoint sp_scratch;
   msg::ThrustCommand cmd_scratch;
   Result result;
-  std::uint64_t missed = 0;
 
   auto publish_goal = [&] {
     const stack::Nanos now = lockstep ? latest_stamp : service::wall_ns();
@@ -319,8 +313,6 @@ int run_planner(service::Context& ctx, const Args& a) {
       }
       latest_stamp = s.stamp_ns;
       seq.on_state(s);
-      missed = state_in.requested_deadline_missed() + sp_in.requested_deadline_missed() +
-               cmd_in.requested_deadline_missed();
     }
     while (!pending_cmds.empty() &&
            (pending_cmds.front().state_stamp_ns <= latest_stamp || pending_cmds.size() > 64)) {
@@ -365,7 +357,6 @@ int run_planner(service::Context& ctx, const Args& a) {
     std::fprintf(stderr, "mission_planner: interrupted (at %s)\n", seq.progress().c_str());
     rc = 4;
   }
-  result.missed_requested = missed;
   result.duration_s = std::chrono::duration<double>(SteadyClock::now() - started).count();
   write_report(a.report, ctx, spec.name, spec.file, spec.legs, &seq.reports(), id_base, result);
   return rc;

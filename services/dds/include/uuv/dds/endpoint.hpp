@@ -21,11 +21,18 @@ struct EndpointOptions {
   QosEventCallback on_event;
   /// Deadline period override: the one QoS value derived at run time (from the control
   /// rate, `deadline_periods` x period); every other value comes from the XML profile.
+  /// kNoDeadline: request none (a monitoring reader that drives no failsafe: Fast DDS 2.9
+  /// restarts an endpoint's deadline timer on every sample, which wakes the participant's
+  /// event thread, two context switches per sample).
   std::optional<std::chrono::nanoseconds> deadline;
 };
 
-/// Fast DDS duration from a std::chrono duration.
+/// EndpointOptions::deadline value for "no deadline" (infinite; compatible with any offer).
+inline constexpr std::chrono::nanoseconds kNoDeadline = std::chrono::nanoseconds::max();
+
+/// Fast DDS duration from a std::chrono duration (kNoDeadline -> infinite).
 inline eprosima::fastrtps::Duration_t to_duration(std::chrono::nanoseconds d) {
+  if (d == kNoDeadline) return eprosima::fastrtps::c_TimeInfinite;
   const auto ns = d.count();
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1'000'000'000),
                                         static_cast<uint32_t>(ns % 1'000'000'000));
