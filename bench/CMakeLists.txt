@@ -10,4 +10,8 @@ if(UUV_BUILD_DDS)
   add_executable(uuv_dds_pingpong dds_pingpong.cpp)
   target_link_libraries(uuv_dds_pingpong PRIVATE uuv::dds uuv::service CLI11::CLI11)
   target_compile_options(uuv_dds_pingpong PRIVATE ${UUV_WARNINGS})
+  # The machine's floor for deadline misses (loop_bench.py runs it beside the stack).
+  add_executable(bench_timer_jitter timer_jitter.cpp)
+  target_link_libraries(bench_timer_jitter PRIVATE uuv::service CLI11::CLI11)
+  target_compile_options(bench_timer_jitter PRIVATE ${UUV_WARNINGS})
 endif()

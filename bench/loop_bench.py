@@ -55,6 +55,19 @@ def pingpong(args, rate, duration, tmp, domain):
         return json.load(f)
 
 
+def timer_floor(args, rate, duration, tmp, deadline_periods=2.5):
+    """The machine's floor: ticks of a bare (SCHED_FIFO when --rt) 1/rate timer thread that woke
+    later than deadline - period, i.e. deadline misses no DDS software could avoid here."""
+    exe = os.path.join(args.bin, "bench_timer_jitter")
+    report = os.path.join(tmp, f"timer_{rate}.json")
+    late_us = (deadline_periods - 1.0) * 1e6 / rate
+    subprocess.run([exe, "--rate", str(rate), "--duration", str(duration), "--late-us", str(late_us),
+                    "--report", report] + rt_args(args, "pingpong"),
+                   check=True, stdout=subprocess.DEVNULL, timeout=duration + 60)
+    with open(report) as f:
+        return json.load(f)
+
+
 def stack(args, rate, duration, tmp, domain):
     ns = argparse.Namespace(bin=args.bin, repo=args.repo, domain=domain)
     s = e2e.Stack(ns, tmp, rate=rate, deadline_periods=2.5)
@@ -101,9 +114,14 @@ def main():
     ok = True
     for rate, dur, dom in ((100, args.duration, 91), (1000, args.duration_1k, 92)):
         print(f"--- {rate} Hz, {dur:g} s ---", flush=True)
+        floor = timer_floor(args, rate, dur, tmp)
         bare = pingpong(args, rate, dur, tmp, dom)
         st = stack(args, rate, dur, tmp, dom + 10)
-        results[rate] = {"bare": bare, "stack": st}
+        results[rate] = {"timer": floor, "bare": bare, "stack": st}
+        fl = floor["late_us"]
+        print(f"bare timer wake-up late p50 {fl['p50']:7.1f} us  p99 {fl['p99']:8.1f} us  max {fl['max']:8.1f} us"
+              f"   ({floor['ticks_late']} of {floor['ticks']} ticks > {floor['late_limit_us']:g} us late:"
+              " the machine's floor of deadline misses)")
         sim = st.get("plant_simulator", {})
         lat = sim.get("latency_us", {})
         b = bare["latency_us"]
@@ -115,7 +133,9 @@ def main():
         misses = sum(int(r.get("deadline_missed_offered", 0)) + int(r.get("deadline_missed_requested", 0))
                      for r in st.values() if isinstance(r, dict))
         print(f"deadline misses (all services, offered + requested): {misses}"
-              + ("   (target 0)" if rate == 1000 else ""))
+              + ("   (target 0)" if rate == 1000 else "")
+              + "; " + ", ".join(f"{n} {int(r.get('deadline_missed_offered', 0))}/{int(r.get('deadline_missed_requested', 0))}"
+                                 for n, r in st.items() if isinstance(r, dict)) + " (offered/requested)")
         if rate == 1000:
             ok &= misses == 0
         print(f"{'service':22s} {'cpu % of a core':>16s} {'rss MB':>8s}")
@@ -130,6 +150,7 @@ def main():
             print(f"{name:22s} {cpu:16.2f} {rss:8.1f}")
             if rate == 100:
                 ok &= cpu < 5.0 and rss < 40.0
+    results["scheduling"] = {k: (v if args.rt else 0) for k, v in RT_PRIORITY.items()}
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=1)
