@@ -11,3 +11,8 @@ uuv_add_test(test_dds_pubsub
   SOURCES test_participant.cpp test_loopback.cpp test_deadline.cpp test_late_joiner.cpp
   LIBS uuv::dds
   LABELS dds)
+
+uuv_add_test(test_service_realtime
+  SOURCES test_realtime.cpp
+  LIBS uuv::service
+  LABELS dds-unit)

@@ -57,6 +57,37 @@ TEST(DdsDeadline, WriterStopsReaderCountsRequestedDeadlineMissed) {
   EXPECT_EQ(reader.requested_incompatible_qos(), 0u);
 }
 
+TEST(DdsDeadline, NoDeadlineReaderMatchesADeadlineWriterAndNeverMisses) {
+  // GIVEN a monitoring reader with kNoDeadline (the mission planner's) and a periodic writer
+  // offering the 25 ms deadline
+  EXPECT_EQ(to_duration(kNoDeadline), eprosima::fastrtps::c_TimeInfinite);
+  Participant pub_p(options_for(59));
+  Participant sub_p(options_for(59));
+  EndpointOptions ro;
+  ro.deadline = kNoDeadline;
+  Subscriber<msg::VehicleState> reader(sub_p, ro);
+  EXPECT_EQ(reader.native()->get_qos().deadline().period, eprosima::fastrtps::c_TimeInfinite);
+  Publisher<msg::VehicleState> writer(pub_p);
+  // THEN they match (offered 25 ms <= requested infinite)
+  ASSERT_TRUE(writer.wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(reader.wait_for_matched(1, kMatchTimeout));
+  stack::StateSample s;
+  int received = 0;
+  for (int i = 0; i < 500 && received < 10; ++i) {
+    s.seq = static_cast<uint64_t>(i + 1);
+    writer.write(to_msg(s, "uuv-a"));
+    std::this_thread::sleep_for(10ms);
+    received += static_cast<int>(reader.take_all().size());
+  }
+  ASSERT_GE(received, 10);
+  // WHEN the writer stops THEN the writer misses its offered deadline, the reader never does.
+  const uint64_t writer_before = writer.offered_deadline_missed();
+  EXPECT_TRUE(eventually([&] { return writer.offered_deadline_missed() > writer_before; }, 5s));
+  std::this_thread::sleep_for(200ms);  // 8 deadline periods
+  EXPECT_EQ(reader.requested_deadline_missed(), 0u);
+  EXPECT_EQ(reader.requested_incompatible_qos(), 0u);
+}
+
 TEST(DdsDeadline, IncompatibleQosIsCountedAndNotMatched) {
   // GIVEN a BEST_EFFORT periodic writer and a RELIABLE (lockstep) reader THEN they never
   // match and both sides count an incompatible-QoS event naming RELIABILITY.

@@ -8,6 +8,7 @@ set(UUV_E2E_CASES
   kill_generator:64
   bad_goals:65
   two_vehicles:66
+  restart_controller_repeatedly:67
 )
 foreach(entry ${UUV_E2E_CASES})
   string(REPLACE ":" ";" parts ${entry})

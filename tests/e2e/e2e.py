@@ -43,7 +43,7 @@ class Stack:
         self.bin, self.repo, self.domain, self.tmp = args.bin, args.repo, args.domain, tmp
         self.rate, self.clock, self.deadline_periods = rate, clock, deadline_periods
         self.vehicle = os.path.join(self.repo, "configs/vehicles/seamor.yaml")
-        self.profiles = os.path.join(self.repo, "configs/dds/profiles.xml")
+        self.profiles = os.environ.get("UUV_E2E_PROFILES") or os.path.join(self.repo, "configs/dds/profiles.xml")
         self.procs = {}
         self.logs = {}
 
@@ -300,6 +300,40 @@ def kill_generator(args, tmp):
     log = s.log("controller")
     check("tracking -> failsafe-no-setpoint" in log, "controller reported the no-setpoint failsafe")
     check("failsafe-no-setpoint -> tracking" in log, "controller tracked again after the generator restart")
+
+
+@case
+def restart_controller_repeatedly(args, tmp):
+    """kill -9 and an immediate restart of the controller, five times during one long descent:
+    every restarted controller matches its peers and tracks again (regression: with Fast DDS
+    2.9.1 shared memory a restarted controller sometimes never matched the setpoint writer)."""
+    s = Stack(args, tmp)
+    m = mission(tmp, [{"depth": 60.0, "mode": "energy-saving", "hold": 1.0, "timeout": 600}])
+    cycles, bound_s = 5, 15.0  # the dead participant's lease is 3 s (profiles.xml)
+    try:
+        s.start("plant_simulator", "uuv_plant_simulator")
+        s.start("thruster_driver", "uuv_thruster_driver", ["--arm", "--arm-delay", "0.2"])
+        s.start("controller", "uuv_controller")
+        s.start("trajectory_generator", "uuv_trajectory_generator")
+        s.start("mission_planner", "uuv_mission_planner", ["--mission", m])
+        end = time.time() + 30
+        while "-> tracking" not in s.log("controller") and time.time() < end:
+            time.sleep(0.05)
+        check("-> tracking" in s.log("controller"), "controller tracking before the first kill")
+        for i in range(cycles):
+            s.kill("controller")
+            time.sleep(0.3)
+            before = len(s.log("controller"))  # the log file is appended to
+            t0 = time.time()
+            s.start("controller", "uuv_controller")
+            while "-> tracking" not in s.log("controller")[before:] and time.time() < t0 + bound_s:
+                time.sleep(0.05)
+            ok = "-> tracking" in s.log("controller")[before:]
+            check(ok, f"restart {i + 1}/{cycles}: tracking again after {time.time() - t0:.1f} s"
+                      f" (bound {bound_s:g} s)\n{s.tail('controller')}")
+            time.sleep(1.0)
+    finally:
+        s.stop_all()
 
 
 @case
