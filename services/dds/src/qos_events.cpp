@@ -5,6 +5,7 @@
 #include <chrono>
 #include <exception>
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
+#include <thread>
 #include <utility>
 
 namespace uuv::dds {
@@ -144,6 +145,15 @@ void EventSink::report(QosEventKind kind, int64_t total_count, int64_t total_cha
       spdlog::error("uuv::dds {} '{}': QoS event callback threw", role_, topic_);
     }
   }
+}
+
+bool EventSink::wait_for_matched(int32_t count, std::chrono::milliseconds timeout) const {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (counters().matched < count) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
 }
 
 QosCounters EventSink::counters() const noexcept {

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -66,6 +67,9 @@ class EventSink {
               uint32_t policy_id) noexcept;
   QosCounters counters() const noexcept;
   const std::string& topic() const { return topic_; }
+  /// Polls until at least `count` peers are matched or the timeout expires (start-up and
+  /// tests, not the control loop). Publisher and Subscriber both forward to it.
+  bool wait_for_matched(int32_t count, std::chrono::milliseconds timeout) const;
 
  private:
   static constexpr int kKinds = 8;

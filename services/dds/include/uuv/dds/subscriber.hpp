@@ -156,14 +156,7 @@ class Subscriber {
 
   /// Polls until at least `count` writers are matched or the timeout expires.
   bool wait_for_matched(int32_t count, std::chrono::milliseconds timeout) const {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (sink_->counters().matched < count) {
-      if (std::chrono::steady_clock::now() >= end) {
-        return false;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return true;
+    return sink_->wait_for_matched(count, timeout);
   }
 
   QosCounters counters() const { return sink_->counters(); }
