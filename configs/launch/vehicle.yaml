@@ -17,6 +17,8 @@
 # the controller holds depth (FAILSAFE_NO_SETPOINT; --on-setpoint-loss surface: 0 N instead); commands lost -> the driver outputs
 # neutral thrust; sensor dropout -> no states -> the controller commands 0 N.
 #
+# The state -> command path (sensor, controller, driver) runs under SCHED_FIFO (--rt-priority;
+# needs root or CAP_SYS_NICE, otherwise each logs a warning and runs normally).
 # profiles.xml is UDPv4 only with multicast discovery (fine on one LAN); to pin the stack to one
 # interface or use a discovery server, see configs/dds/profiles_udp.xml. No stop_when: runs until Ctrl-C / SIGTERM.
 domain_id: 42
@@ -31,16 +33,16 @@ services:
     exec: uuv_controller
     args: [--domain, "${domain_id}", --vehicle-id, "${vehicle_id}", --vehicle, "${vehicle}",
            --profiles, "${profiles}", --clock, "${clock}", --rate, "${control_rate_hz}",
-           --on-setpoint-loss, hold]
+           --on-setpoint-loss, hold, --rt-priority, "80"]
   - name: thruster_driver
     exec: uuv_thruster_driver
     args: [--domain, "${domain_id}", --vehicle-id, "${vehicle_id}", --vehicle, "${vehicle}",
            --profiles, "${profiles}", --clock, "${clock}", --rate, "${control_rate_hz}",
            --backend, log, --driver-config, "${launch_dir}/../vehicle/driver.yaml",
-           --arm, --arm-delay, "1.0"]
+           --arm, --arm-delay, "1.0", --rt-priority, "70"]
   - name: depth_sensor
     exec: uuv_depth_sensor
     args: [--domain, "${domain_id}", --vehicle-id, "${vehicle_id}", --vehicle, "${vehicle}",
            --profiles, "${profiles}", --clock, "${clock}", --rate, "${control_rate_hz}",
            --backend, file, --csv, "${launch_dir}/../vehicle/dive_pressure.csv",
-           --sensor-config, "${launch_dir}/../vehicle/depth_sensor.yaml"]
+           --sensor-config, "${launch_dir}/../vehicle/depth_sensor.yaml", --rt-priority, "80"]
