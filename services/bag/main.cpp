@@ -79,9 +79,10 @@ int main(int argc, char** argv) {
   pl->add_option("--wait-match", po.wait_match_s, "wait up to S seconds for subscribers before playing")
       ->check(CLI::Range(0.0, 3600.0));
   pl->add_flag("--lockstep", po.lockstep,
-               "deterministic replay into a controller: VehicleState + DepthSetpoint in recorded order, "
-               "waiting for the ThrustCommand answering each state");
-  pl->add_option("--step-timeout", po.step_timeout_s, "--lockstep: wait for each command at most S seconds")
+               "exact replay into a controller started alone (--clock lockstep): for each recorded "
+               "ThrustCommand, its setpoints (acknowledged), then its state, then wait for the answer");
+  pl->add_option("--step-timeout", po.step_timeout_s,
+                 "--lockstep: wait for each command at most S seconds (more than the controller's --step-timeout)")
       ->check(CLI::Range(0.001, 3600.0));
   pl->add_option("--commands-csv", po.commands_csv, "--lockstep: write the received ThrustCommands here");
   add_common(pl, common, true);

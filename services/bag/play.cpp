@@ -4,16 +4,26 @@
 // with the recorded QoS class (channel metadata qos_class; periodic topics recorded in
 // lockstep keep periodic_lockstep), at the recorded log_time spacing divided by --rate.
 //
-// --lockstep: deterministic replay into a controller started alone (--clock lockstep).
-// VehicleState and DepthSetpoint are written in recorded order (class periodic_lockstep) and
-// the recorded ThrustCommands set the pace: at the position of each recorded command that
-// answered state seq s, the player waits (bounded by --step-timeout) until the controller
-// has answered s as often as it had in the recording. So the controller sees exactly the
-// exchange of the recording (setpoints buffered before each state as then). Recorded copies
-// of a state the recorded controller never answered (the simulator republishes state 0
-// until the first command; copies sent before the controller was up) are skipped: the
-// earliest ones go. Without recorded commands, the player waits for one answer per state
-// before writing the next state.
+// --lockstep: deterministic replay into a controller started alone (--clock lockstep), so
+// that it recomputes the recorded commands exactly. The lockstep controller computes one
+// command per state it receives, with the setpoint it has buffered for exactly that state's
+// time (the highest setpoint seq; else the newest still-valid older one, after waiting for
+// the exact one up to its --step-timeout); its law has no other state. Every recorded
+// ThrustCommand names its inputs (state_seq, setpoint_seq), so the replay is driven by the
+// recorded commands in the order the controller published them (source time stamp, then
+// seq) — never by the order in which the recorder happened to receive the topics:
+//   for each recorded command answering state s with setpoint q:
+//     1. write every recorded setpoint with seq <= q not written yet (in seq order): what
+//        the recorded controller had received when it computed the command (published
+//        ahead of the state, as the generator does), and nothing newer;
+//     2. wait until the controller has acknowledged them (reliable): they are in its
+//        reader before the state, as they were then;
+//     3. write state s (once per recorded answer: the simulator republishes state 0 until
+//        its first answer, and every copy the controller answered was answered again);
+//     4. wait for the controller's command answering s, bounded by --step-timeout.
+// Commands answering no state (state_seq 0: FAILSAFE_NO_STATE, made by a wall-clock
+// timer) are not replayed. Without recorded commands the player falls back to: each state
+// (seq order) after the setpoints (seq order) up to its time, one answer awaited per state.
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -43,8 +53,6 @@ namespace fdds = eprosima::fastdds::dds;
 using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
 using Clock = std::chrono::steady_clock;
 
-constexpr const char* kNudgeVehicle = "uuv-bag-nudge";
-
 /// Decodes a recorded CDR payload into T with the generated PubSubType.
 template <class T>
 class Decoder {
@@ -66,11 +74,13 @@ class WriterBase {
  public:
   virtual ~WriterBase() = default;
   virtual bool write(const std::uint8_t* data, std::size_t size) = 0;
-  /// Writes a sample of another instance (vehicle id kNudgeVehicle, ignored by every
-  /// service): its DATA + heartbeat make a reliable reader repair a sample it missed now
-  /// instead of at some later write.
-  virtual void nudge() = 0;
-  std::uint64_t nudges = 0;
+  /// Waits until every matched reader acknowledged everything written (reliable).
+  bool wait_acked(double timeout_s) {
+    const auto ns = static_cast<std::int64_t>(timeout_s * 1e9);
+    return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+               static_cast<std::int32_t>(ns / 1'000'000'000), static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
+           ReturnCode::RETCODE_OK;
+  }
   int matched() const {
     fdds::PublicationMatchedStatus s;
     writer_->get_publication_matched_status(s);
@@ -106,18 +116,12 @@ class Writer final : public WriterBase {
       q.resource_limits().max_samples_per_instance = 64;
       q.resource_limits().max_samples = 64 * 32;
     }
-    // Fast repair of a sample a reliable reader missed (the player waits for answers).
+    // Fast repair of a sample a reliable reader missed (--lockstep waits for every answer).
     q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 5'000'000);
     writer_ = core_->publisher()->create_datawriter(core_->topic<T>(), q, nullptr, fdds::StatusMask::none());
     if (writer_ == nullptr) throw std::runtime_error("uuv_bag: cannot create the DataWriter of " + topic);
   }
   ~Writer() override { core_->publisher()->delete_datawriter(writer_); }
-  void nudge() override {
-    T n;
-    n.vehicle_id(kNudgeVehicle);
-    writer_->write(&n);
-    ++nudges;
-  }
   bool write(const std::uint8_t* data, std::size_t size) override {
     if (!dec_.decode(data, size, sample_)) {
       ++failed;
@@ -296,6 +300,11 @@ const char* mode_name(msg::ControllerMode m) {
   return i < 5 ? names[i] : "?";
 }
 
+/// A recorded ThrustCommand that answered a state: what the replay reproduces.
+struct Answer {
+  std::uint64_t publish_time = 0, seq = 0, state_seq = 0, setpoint_seq = 0;
+};
+
 int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   const std::string st_topic(dds::TopicTraits<msg::VehicleState>::kName);
   const std::string sp_topic(dds::TopicTraits<msg::DepthSetpoint>::kName);
@@ -318,21 +327,62 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   const std::uint64_t start =
       (msgs.empty() ? 0 : msgs.front().log_time) + static_cast<std::uint64_t>(o.start_offset_s * 1e9);
 
-  // Recorded answers per state seq, and the copies of each state to skip.
+  // The vehicle: --vehicle-id, else the only one whose states were recorded.
   Decoder<msg::VehicleState> st_dec;
+  Decoder<msg::DepthSetpoint> sp_dec;
   Decoder<msg::ThrustCommand> cmd_dec;
   msg::VehicleState st;
+  msg::DepthSetpoint sp;
   msg::ThrustCommand cmd;
-  std::map<std::uint64_t, std::uint64_t> answers, copies;
+  std::string vehicle = c.vehicle_id;
+  if (vehicle.empty()) {
+    std::set<std::string> ids;
+    for (const auto& m : msgs)
+      if (st_ch.count(m.channel_id) && st_dec.decode(m.data.data(), m.data.size(), st)) ids.insert(st.vehicle_id().to_string());
+    if (ids.size() > 1) {
+      spdlog::error("{} holds states of {} vehicles: choose one with --vehicle-id", o.file, ids.size());
+      return 1;
+    }
+    if (!ids.empty()) vehicle = *ids.begin();
+  }
+
+  // States by seq (one copy: the simulator's copies of a state are identical), setpoints by
+  // seq, the recorded answers in the order the controller published them.
+  std::map<std::uint64_t, const mcap::Message*> states_by_seq, setpoints_by_seq;
+  std::vector<Answer> answers;
+  std::uint64_t undecodable = 0;
   for (const auto& m : msgs) {
     if (m.log_time < start) continue;
-    if (cmd_ch.count(m.channel_id) && cmd_dec.decode(m.data.data(), m.data.size(), cmd) && cmd.state_seq() != 0)
-      ++answers[cmd.state_seq()];
-    if (st_ch.count(m.channel_id) && st_dec.decode(m.data.data(), m.data.size(), st)) ++copies[st.seq()];
+    if (st_ch.count(m.channel_id)) {
+      if (!st_dec.decode(m.data.data(), m.data.size(), st)) {
+        ++undecodable;
+      } else if (st.vehicle_id() == vehicle) {
+        states_by_seq.emplace(st.seq(), &m);
+      }
+    } else if (sp_ch.count(m.channel_id)) {
+      if (!sp_dec.decode(m.data.data(), m.data.size(), sp)) {
+        ++undecodable;
+      } else if (sp.vehicle_id() == vehicle) {
+        setpoints_by_seq.emplace(sp.seq(), &m);
+      }
+    } else if (cmd_ch.count(m.channel_id)) {
+      if (!cmd_dec.decode(m.data.data(), m.data.size(), cmd)) {
+        ++undecodable;
+      } else if (cmd.vehicle_id() == vehicle && cmd.state_seq() != 0) {
+        answers.push_back({m.publish_time, cmd.seq(), cmd.state_seq(), cmd.setpoint_seq()});
+      }
+    }
   }
+  if (undecodable) spdlog::warn("{}: {} recorded samples could not be decoded (skipped)", o.file, undecodable);
+  std::stable_sort(answers.begin(), answers.end(), [](const Answer& a, const Answer& b) {
+    return a.publish_time != b.publish_time ? a.publish_time < b.publish_time : a.seq < b.seq;
+  });
   const bool paced_by_commands = !answers.empty();
   if (!paced_by_commands)
-    spdlog::warn("{} has no recorded ThrustCommands answering states: waiting for one answer per state", o.file);
+    spdlog::warn("{} has no recorded ThrustCommands answering states of '{}': recorded order, one answer per state",
+                 o.file, vehicle);
+  spdlog::info("replaying vehicle '{}': {} states, {} setpoints, {} recorded answers", vehicle, states_by_seq.size(),
+               setpoints_by_seq.size(), answers.size());
 
   auto part = make_participant(c, "uuv_bag_play");
   Writer<msg::VehicleState> states(*part, dds::QosClass::kPeriodicLockstep, c);
@@ -344,75 +394,95 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
                   o.wait_match_s, states.matched(), setpoints.matched(), commands.matched(), c.domain_id);
     return 1;
   }
-  // Give the controller's readers time to finish matching our writers (reliable, volatile).
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // Both writers matched the controller's readers; its readers may not have matched them
+  // yet. Nothing to wait for: a sample it drops before that is unacknowledged, so the
+  // writer repairs it at the next heartbeat (5 ms) once the reader knows it (the writer
+  // knew the reader when writing, so the sample is relevant to it).
 
   std::vector<msg::ThrustCommand> got;
-  std::map<std::uint64_t, std::uint64_t> got_per_seq, expected_per_seq, seen;
-  std::uint64_t timeouts = 0, expected_total = 0, states_written = 0, skipped = 0;
+  std::map<std::uint64_t, std::uint64_t> got_per_seq, expected_per_seq;
+  std::uint64_t timeouts = 0, ack_timeouts = 0, missing_states = 0, missing_setpoints = 0, expected_total = 0;
+  std::uint64_t after_end = 0;
+  std::uint64_t states_written = 0;
   auto absorb = [&] {
     const std::size_t before = got.size();
     commands.take(got);
     for (std::size_t i = before; i < got.size(); ++i) ++got_per_seq[got[i].state_seq()];
   };
-  constexpr auto kNudgeAfter = std::chrono::milliseconds(20);
   auto wait_for = [&](std::uint64_t seq) {
     const std::uint64_t need = ++expected_per_seq[seq];
     ++expected_total;
-    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.step_timeout_s));
-    auto nudge_at = Clock::now() + kNudgeAfter;
+    const auto end =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.step_timeout_s));
     for (;;) {
       absorb();
       if (got_per_seq[seq] >= need) return true;
       if (dds::shutdown_requested()) return false;
-      const auto now = Clock::now();
-      if (now >= end) {
+      if (Clock::now() >= end) {
         if (timeouts++ < 5) spdlog::warn("no ThrustCommand for state seq {} within {:g} s", seq, o.step_timeout_s);
         return false;
       }
-      if (now >= nudge_at) {  // a state or setpoint still unrepaired at the controller?
-        states.nudge();
-        setpoints.nudge();
-        nudge_at = now + kNudgeAfter;
-      }
       std::unique_lock<std::mutex> lock(wake.mu);
-      wake.cv.wait_until(lock, std::min(end, nudge_at), [&] { return wake.pending; });
+      wake.cv.wait_until(lock, end, [&] { return wake.pending; });
       wake.pending = false;
     }
   };
-  std::optional<std::uint64_t> unanswered;  // fallback pacing: last state written
+  // Setpoints are acknowledged in batches of at most 16: the controller's reader keeps the
+  // last 16 per vehicle (periodic_lockstep_reader) until its loop takes them, and the
+  // writer's history is KEEP_LAST 64 (an unacknowledged sample pushed out of it would never
+  // arrive). The last setpoint of a batch is the one the next state needs.
+  std::size_t unacked = 0;
+  auto ack_setpoints = [&] {
+    if (unacked == 0) return;
+    if (!setpoints.wait_acked(o.step_timeout_s) && ack_timeouts++ < 5)
+      spdlog::warn("setpoints not acknowledged by the controller within {:g} s", o.step_timeout_s);
+    unacked = 0;
+  };
+  auto write_setpoint = [&](const mcap::Message& m) {
+    setpoints.write(m.data.data(), m.data.size());
+    if (++unacked >= 16) ack_setpoints();
+  };
+
   const auto t0 = Clock::now();
-  for (const auto& m : msgs) {
-    if (dds::shutdown_requested()) break;
-    if (m.log_time < start) continue;
-    if (sp_ch.count(m.channel_id)) {
-      setpoints.write(m.data.data(), m.data.size());
-    } else if (st_ch.count(m.channel_id)) {
-      if (!st_dec.decode(m.data.data(), m.data.size(), st)) continue;
-      const std::uint64_t seq = st.seq();
-      if (paced_by_commands) {
-        const std::uint64_t n = ++seen[seq];
-        if (n + answers[seq] <= copies[seq]) {  // an early copy the recorded controller never answered
-          ++skipped;
-          continue;
-        }
-      } else if (unanswered) {
-        wait_for(*unanswered);
+  if (paced_by_commands) {
+    auto next_sp = setpoints_by_seq.begin();
+    const std::uint64_t last_state = states_by_seq.empty() ? 0 : states_by_seq.rbegin()->first;
+    for (const Answer& a : answers) {
+      if (dds::shutdown_requested()) break;
+      if (a.state_seq > last_state) {  // the recording ends before that state (see README)
+        ++after_end;
+        continue;
       }
-      // The last recorded copy goes out as often as the recorded controller answered more
-      // copies than were recorded (a copy the recorder missed at start-up).
-      const std::uint64_t times =
-          (paced_by_commands && seen[seq] == copies[seq] && answers[seq] > copies[seq]) ? 1 + answers[seq] - copies[seq] : 1;
-      for (std::uint64_t i = 0; i < times; ++i) {
-        states.write(m.data.data(), m.data.size());
-        ++states_written;
+      const auto st_it = states_by_seq.find(a.state_seq);
+      if (st_it == states_by_seq.end()) {  // the recorder missed it: this answer cannot be replayed
+        if (missing_states++ < 5) spdlog::warn("state seq {} is answered in the recording but not recorded", a.state_seq);
+        continue;
       }
-      unanswered = seq;
-    } else if (paced_by_commands && cmd_ch.count(m.channel_id)) {
-      if (cmd_dec.decode(m.data.data(), m.data.size(), cmd) && cmd.state_seq() != 0) wait_for(cmd.state_seq());
+      if (a.setpoint_seq != 0 && setpoints_by_seq.count(a.setpoint_seq) == 0 && missing_setpoints++ < 5)
+        spdlog::warn("setpoint seq {} (used for state seq {}) is not in the recording", a.setpoint_seq, a.state_seq);
+      for (; next_sp != setpoints_by_seq.end() && next_sp->first <= a.setpoint_seq; ++next_sp) write_setpoint(*next_sp->second);
+      ack_setpoints();
+      states.write(st_it->second->data.data(), st_it->second->data.size());
+      ++states_written;
+      wait_for(a.state_seq);
+    }
+  } else {  // each state once, after the setpoints (in seq order) up to its own time
+    auto next_sp = setpoints_by_seq.begin();
+    for (const auto& [seq, m] : states_by_seq) {
+      if (dds::shutdown_requested()) break;
+      if (!st_dec.decode(m->data.data(), m->data.size(), st)) continue;
+      for (; next_sp != setpoints_by_seq.end(); ++next_sp) {
+        if (!sp_dec.decode(next_sp->second->data.data(), next_sp->second->data.size(), sp) ||
+            sp.stamp_ns() > st.stamp_ns())
+          break;
+        write_setpoint(*next_sp->second);
+      }
+      ack_setpoints();
+      states.write(m->data.data(), m->data.size());
+      ++states_written;
+      wait_for(seq);
     }
   }
-  if (!paced_by_commands && unanswered) wait_for(*unanswered);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // stragglers (e.g. duplicates)
   absorb();
   const double secs = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -430,11 +500,15 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
                    k.state_seq(), k.state_step_k(), k.state_stamp_ns(), k.setpoint_seq());
     std::fclose(f);
   }
-  std::printf("play --lockstep: %" PRIu64 " states written (%" PRIu64 " unanswered copies skipped), %" PRIu64
-              " setpoints, %zu commands received for %" PRIu64 " expected, %" PRIu64 " timeouts, %" PRIu64
-              " nudges, %.2f s\n",
-              states_written, skipped, setpoints.written, got.size(), expected_total, timeouts, states.nudges, secs);
-  return timeouts == 0 ? 0 : 3;
+  std::uint64_t answered = 0;
+  for (const auto& k : got) answered += k.state_seq() != 0;
+  std::printf("play --lockstep: %" PRIu64 " states written, %" PRIu64 " setpoints, %" PRIu64
+              " answers received for %" PRIu64 " expected (%zu commands in all), %" PRIu64 " timeouts, %" PRIu64
+              " unacknowledged setpoint batches, %" PRIu64 " recorded answers without their state, %" PRIu64
+              " without their setpoint, %" PRIu64 " answering states after the last recorded one, %.2f s\n",
+              states_written, setpoints.written, answered, expected_total, got.size(), timeouts, ack_timeouts,
+              missing_states, missing_setpoints, after_end, secs);
+  return timeouts == 0 && missing_states == 0 && missing_setpoints == 0 ? 0 : 3;
 }
 
 }  // namespace

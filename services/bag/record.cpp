@@ -5,16 +5,23 @@
 //   * history KEEP_ALL with large resource limits: a reliable topic loses nothing in the
 //     recorder (the writer's own history still bounds what it can repair);
 //   * deadline infinite: a reader requesting no deadline matches any writer's offer.
-// Each reader's listener only wakes the recording thread; that thread takes every sample
+// The participant is the stack's with deeper receive queues (make_participant). Every 10 ms
+// (at most a quarter of --chunk-duration) the recording thread takes every sample
 // (SampleInfo: source + reception timestamps), serializes it back to CDR with its
-// PubSubType (encapsulation header included: byte-identical to what was sent), writes the
-// batch ordered by reception time and closes the open chunk once it is --chunk-duration old
-// (also when idle), so a kill -9 loses at most that chunk.
+// PubSubType (encapsulation header included: byte-identical to what was sent), merges the
+// topics by reception time, writes what is older than the hold-back (50 ms, at most half
+// the chunk duration; see the recording thread) and closes the open chunk once it is
+// --chunk-duration old (also when idle), so a kill -9 loses at most that chunk and the
+// hold-back.
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
+#include <fastdds/rtps/transport/SocketTransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -54,12 +61,87 @@ void register_all_type_objects() {
   dds::TopicTraits<msg::ThrusterStatus>::register_type_object();
 }
 
+namespace {
+
+/// Participant profile of uuv_bag when the stack's profile uses Fast DDS' built-in
+/// transports (registered from a string, see bag_participant_profile).
+constexpr const char* kBagParticipantProfile = "uuv_bag_participant";
+
+// Receive queues of uuv_bag's transports. uuv_bag is a third party on the lockstep loop,
+// which steps as fast as its two ends answer (~1 kHz, ~5 RTPS messages per step) and never
+// waits for it: when the scheduler leaves uuv_bag aside for ~0.1 s, Fast DDS' default
+// queues (UDP: the OS default socket buffer, ~200 datagrams; SHM: 512 messages) overflow,
+// the dropped samples have to be repaired, and by the time uuv_bag's ACKNACK (built from
+// heartbeats that waited in the same queue) reaches the writer, the writer's KEEP_LAST
+// history may have moved on: samples lost for good. These queues hold seconds of it.
+constexpr std::uint32_t kUdpReceiveBuffer = 4 * 1024 * 1024;  // capped by net.core.rmem_max
+constexpr std::uint32_t kShmPortQueue = 16384;
+
+/// The participant profile uuv_bag uses: the stack's (kParticipantProfile) with deeper
+/// receive queues. The stack's own transport descriptors (profiles.xml: one UDPv4
+/// transport) are the XML parser's shared objects, so they are deepened in place and
+/// everything else of the profile stays as it is; built-in transports (UDPv4 + SHM) have no
+/// descriptor, so they are replaced by the same two, deeper, in a profile of its own that
+/// copies the participant's lease.
+std::string bag_participant_profile(const std::string& profiles_file) {
+  namespace fdds = eprosima::fastdds::dds;
+  namespace rtps = eprosima::fastdds::rtps;
+  const std::string stack_profile(dds::kParticipantProfile);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  const std::string file = dds::resolve_profiles_file(profiles_file);
+  fdds::DomainParticipantQos q;
+  if (file.empty() || factory->load_XML_profiles_file(file) != ReturnCode::RETCODE_OK ||
+      factory->get_participant_qos_from_profile(stack_profile, q) != ReturnCode::RETCODE_OK)
+    return stack_profile;  // the Participant reports the problem
+  if (!q.transport().user_transports.empty()) {
+    for (const auto& t : q.transport().user_transports) {
+      if (auto* sock = dynamic_cast<rtps::SocketTransportDescriptor*>(t.get()))
+        sock->receiveBufferSize = std::max(sock->receiveBufferSize, kUdpReceiveBuffer);
+      if (auto* shm = dynamic_cast<rtps::SharedMemTransportDescriptor*>(t.get()))
+        shm->port_queue_capacity(std::max(shm->port_queue_capacity(), kShmPortQueue));
+    }
+    return stack_profile;
+  }
+  if (!q.transport().use_builtin_transports) return stack_profile;
+  const auto& d = q.wire_protocol().builtin.discovery_config;
+  auto dur = [](const eprosima::fastrtps::Duration_t& t) {
+    if (t == eprosima::fastrtps::c_TimeInfinite) return std::string("<sec>DURATION_INFINITY</sec>");
+    return "<sec>" + std::to_string(t.seconds) + "</sec><nanosec>" + std::to_string(t.nanosec) + "</nanosec>";
+  };
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>"
+    << "<dds xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><profiles>"
+    << "<transport_descriptors>"
+    << "<transport_descriptor><transport_id>uuv_bag_shm</transport_id><type>SHM</type>"
+    << "<port_queue_capacity>" << kShmPortQueue << "</port_queue_capacity></transport_descriptor>"
+    << "<transport_descriptor><transport_id>uuv_bag_udp</transport_id><type>UDPv4</type>"
+    << "<receiveBufferSize>" << kUdpReceiveBuffer << "</receiveBufferSize></transport_descriptor>"
+    << "</transport_descriptors>"
+    << "<participant profile_name=\"" << kBagParticipantProfile << "\"><rtps>"
+    << "<builtin><discovery_config><leaseDuration>" << dur(d.leaseDuration) << "</leaseDuration>"
+    << "<leaseAnnouncement>" << dur(d.leaseDuration_announcementperiod) << "</leaseAnnouncement>"
+    << "</discovery_config></builtin>"
+    << "<userTransports><transport_id>uuv_bag_udp</transport_id><transport_id>uuv_bag_shm</transport_id>"
+    << "</userTransports><useBuiltinTransports>false</useBuiltinTransports>"
+    << "</rtps></participant></profiles></dds>";
+  const std::string xml = x.str();
+  if (factory->load_XML_profiles_string(xml.c_str(), xml.size()) != ReturnCode::RETCODE_OK) {
+    spdlog::warn("uuv_bag: cannot register the participant profile {}: using {}", kBagParticipantProfile,
+                 stack_profile);
+    return stack_profile;
+  }
+  return kBagParticipantProfile;
+}
+
+}  // namespace
+
 std::unique_ptr<dds::Participant> make_participant(const Common& c, const std::string& name) {
   register_all_type_objects();
   dds::ParticipantOptions po;
   po.domain_id = c.domain_id;
   po.profiles_file = c.profiles_file;
   po.name = name;
+  po.participant_profile = bag_participant_profile(c.profiles_file);
   return std::make_unique<dds::Participant>(po);
 }
 
@@ -119,6 +201,7 @@ struct Rec {
   std::uint16_t channel = 0;
   std::int64_t recv_ns = 0;
   std::int64_t src_ns = 0;
+  bool durable = false;  ///< transient-local: a late joiner gets it long after it was sent
   std::vector<std::uint8_t> data;
 };
 
@@ -126,7 +209,7 @@ std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
   return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
 }
 
-/// Wakes the recording thread (listener -> condition variable).
+/// Stops the recording thread's wait early (shutdown).
 struct Wakeup {
   std::mutex mu;
   std::condition_variable cv;
@@ -142,35 +225,35 @@ struct Wakeup {
 
 class TopicReaderBase : public fdds::DataReaderListener {
  public:
-  explicit TopicReaderBase(Wakeup& w) : wake_(w) {}
   ~TopicReaderBase() override = default;
   virtual std::size_t take(std::vector<Rec>& out) = 0;
-  void on_data_available(fdds::DataReader*) override { wake_.notify(); }
+  /// Logged, so that a test can wait until every writer it needs recorded is matched.
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
     matched_.store(s.current_count);
+    if (s.current_count_change != 0) spdlog::info("{}: {} writer(s) matched", topic, s.current_count);
   }
   std::string topic;
   std::string type_name;
   dds::QosClass qos_class = dds::QosClass::kPeriodic;
   std::uint16_t channel = 0;
   std::uint64_t count = 0;
+  std::uint64_t serialize_failures = 0;
+  bool durable = false;
   std::atomic<int> matched_{0};
   fdds::DataReader* reader = nullptr;
-
- protected:
-  Wakeup& wake_;
 };
 
 template <class T>
 class TopicReader final : public TopicReaderBase {
  public:
   using Traits = dds::TopicTraits<T>;
-  TopicReader(dds::Participant& p, Wakeup& w, const fdds::DataReaderQos& qos, const std::string& vehicle)
-      : TopicReaderBase(w), core_(p.core()), vehicle_(vehicle), payload_(type_.m_typeSize) {
+  TopicReader(dds::Participant& p, const fdds::DataReaderQos& qos, const std::string& vehicle)
+      : core_(p.core()), vehicle_(vehicle), payload_(type_.m_typeSize) {
     topic = std::string(Traits::kName);
     type_name = std::string(Traits::kTypeName);
-    reader = core_->subscriber()->create_datareader(
-        core_->topic<T>(), qos, this, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+    // No data_available callback: the recording thread polls (see record()).
+    reader = core_->subscriber()->create_datareader(core_->topic<T>(), qos, this,
+                                                    fdds::StatusMask::subscription_matched());
     if (reader == nullptr) throw std::runtime_error("uuv_bag: cannot create the DataReader of " + topic);
   }
   ~TopicReader() override {
@@ -186,11 +269,12 @@ class TopicReader final : public TopicReaderBase {
       payload_.length = 0;
       payload_.pos = 0;
       if (!type_.serialize(&sample_, &payload_)) {
-        spdlog::warn("{}: cannot serialize a sample, skipped", topic);
+        if (serialize_failures++ < 5) spdlog::warn("{}: cannot serialize a sample, skipped", topic);
         continue;
       }
       Rec r;
       r.channel = channel;
+      r.durable = durable;
       r.src_ns = to_ns(info.source_timestamp);
       r.recv_ns = to_ns(info.reception_timestamp);
       if (r.recv_ns <= 0) r.recv_ns = wall_now_ns();
@@ -219,27 +303,47 @@ std::string utc_stamp() {
   return buf;
 }
 
-void write_report(const std::string& path, const RecordOptions& o, const std::string& file,
-                  std::uint64_t messages, std::uint64_t bytes, double seconds, std::uint64_t clamped,
-                  std::uint64_t lost, const std::vector<std::pair<std::string, std::uint64_t>>& counts) {
+struct Stats {
+  std::uint64_t messages = 0, bytes = 0, payload_bytes = 0;
+  double seconds = 0;
+  std::uint64_t clamped = 0, lost = 0, serialize_failures = 0;
+  std::int64_t first_log = 0, last_log = 0;
+  std::uint64_t lag_count = 0;  ///< volatile samples (reception - source time)
+  double lag_sum_ms = 0, lag_max_ms = 0;
+  std::vector<std::pair<std::string, std::uint64_t>> counts, lost_per_topic;
+};
+
+void write_report(const std::string& path, const RecordOptions& o, const std::string& file, const Stats& st) {
   if (path.empty()) return;
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (f == nullptr) {
     spdlog::error("cannot write the report {}", path);
     return;
   }
-  const double secs = std::max(seconds, 1e-9);
+  using ull = unsigned long long;
+  const double secs = std::max(st.seconds, 1e-9);
   std::fprintf(f, "{\n  \"service\": \"bag_record\",\n  \"file\": \"%s\",\n  \"compression\": \"%s\",\n",
                file.c_str(), o.compression.c_str());
-  std::fprintf(f, "  \"messages\": %llu,\n  \"bytes_written\": %llu,\n  \"duration_s\": %.6f,\n",
-               static_cast<unsigned long long>(messages), static_cast<unsigned long long>(bytes), seconds);
-  std::fprintf(f, "  \"messages_per_s\": %.3f,\n  \"mb_per_s\": %.6f,\n", static_cast<double>(messages) / secs,
-               static_cast<double>(bytes) / 1e6 / secs);
-  std::fprintf(f, "  \"log_time_clamped\": %llu,\n  \"samples_lost\": %llu,\n  \"topics\": {",
-               static_cast<unsigned long long>(clamped), static_cast<unsigned long long>(lost));
-  for (std::size_t i = 0; i < counts.size(); ++i)
-    std::fprintf(f, "%s\"%s\": %llu", i ? ", " : "", counts[i].first.c_str(),
-                 static_cast<unsigned long long>(counts[i].second));
+  std::fprintf(f, "  \"messages\": %llu,\n  \"bytes_written\": %llu,\n  \"payload_bytes\": %llu,\n",
+               static_cast<ull>(st.messages), static_cast<ull>(st.bytes), static_cast<ull>(st.payload_bytes));
+  std::fprintf(f, "  \"duration_s\": %.6f,\n  \"log_span_s\": %.6f,\n", st.seconds,
+               st.messages ? 1e-9 * static_cast<double>(st.last_log - st.first_log) : 0.0);
+  std::fprintf(f, "  \"messages_per_s\": %.3f,\n  \"mb_per_s\": %.6f,\n", static_cast<double>(st.messages) / secs,
+               static_cast<double>(st.bytes) / 1e6 / secs);
+  std::fprintf(f,
+               "  \"messages_dropped\": %llu,\n  \"samples_lost\": %llu,\n  \"serialize_failures\": %llu,\n"
+               "  \"log_time_clamped\": %llu,\n",
+               static_cast<ull>(st.lost + st.serialize_failures), static_cast<ull>(st.lost),
+               static_cast<ull>(st.serialize_failures), static_cast<ull>(st.clamped));
+  std::fprintf(f, "  \"reception_lag_ms\": {\"mean\": %.3f, \"max\": %.3f},\n",
+               st.lag_count ? st.lag_sum_ms / static_cast<double>(st.lag_count) : 0.0, st.lag_max_ms);
+  std::fprintf(f, "  \"topics\": {");
+  for (std::size_t i = 0; i < st.counts.size(); ++i)
+    std::fprintf(f, "%s\"%s\": %llu", i ? ", " : "", st.counts[i].first.c_str(), static_cast<ull>(st.counts[i].second));
+  std::fprintf(f, "},\n  \"samples_lost_per_topic\": {");
+  for (std::size_t i = 0; i < st.lost_per_topic.size(); ++i)
+    std::fprintf(f, "%s\"%s\": %llu", i ? ", " : "", st.lost_per_topic[i].first.c_str(),
+                 static_cast<ull>(st.lost_per_topic[i].second));
   std::fprintf(f, "},\n  \"cpu_s\": %.6f,\n  \"rss_bytes\": %ld\n}\n", service::cpu_seconds(),
                service::resident_bytes());
   std::fclose(f);
@@ -318,8 +422,9 @@ int record(const Common& c, const RecordOptions& o) {
       meta["reader_profile"] = reader_profile;
       meta["writer_profile"] = dds::profile_name(cls, dds::Role::kWriter);
       if (!c.vehicle_id.empty()) meta["vehicle_id"] = c.vehicle_id;
-      auto r = std::make_unique<TopicReader<T>>(*part, wake, rq, c.vehicle_id);
+      auto r = std::make_unique<TopicReader<T>>(*part, rq, c.vehicle_id);
       r->qos_class = cls;
+      r->durable = transient;
       r->channel = writer.add_channel(topic, schema_ids[type_name], "cdr", meta);
       readers.push_back(std::move(r));
     });
@@ -328,14 +433,22 @@ int record(const Common& c, const RecordOptions& o) {
                c.clock, c.vehicle_id.empty() ? std::string("all") : c.vehicle_id, file);
 
   // ---- recording thread ----
+  // Every `tick` it takes what every reader has and merges it by reception time. A sample
+  // is written once it is `holdback` old: a sample of another topic that was received
+  // before it but was not takeable yet at the previous tick (still in that reader's queue,
+  // or held back by reliability until an earlier one was repaired) then still goes first.
+  // Only a sample that becomes takeable later than that is out of order; it is written at
+  // the last written log_time (counted as clamped). So the file's order is the order of
+  // reception, across topics too (a ThrustCommand comes after the state it answers).
   std::atomic<bool> stop{false};
-  std::uint64_t clamped = 0;
+  Stats st;
   std::string failure;
   const auto chunk_age = std::chrono::nanoseconds(static_cast<std::int64_t>(o.chunk_duration_s * 1e9));
-  const auto poll = std::min<std::chrono::nanoseconds>(chunk_age / 4, std::chrono::milliseconds(100));
+  const auto tick = std::min<std::chrono::nanoseconds>(chunk_age / 4, std::chrono::milliseconds(10));
+  const std::int64_t holdback_ns = std::min<std::int64_t>(chunk_age.count() / 2, 50'000'000);
   const auto t_start = std::chrono::steady_clock::now();
   std::thread worker([&] {
-    std::vector<Rec> batch;
+    std::vector<Rec> pending;
     std::map<std::uint16_t, std::uint32_t> seqs;
     std::int64_t last_log = 0;
     bool chunk_open = false;
@@ -345,20 +458,36 @@ int record(const Common& c, const RecordOptions& o) {
         const bool stopping = stop.load();
         {
           std::unique_lock<std::mutex> lock(wake.mu);
-          if (!stopping) wake.cv.wait_for(lock, poll, [&] { return wake.pending || stop.load(); });
+          if (!stopping) wake.cv.wait_for(lock, tick, [&] { return wake.pending || stop.load(); });
           wake.pending = false;
         }
-        batch.clear();
-        for (auto& r : readers) r->take(batch);
-        std::stable_sort(batch.begin(), batch.end(), [](const Rec& a, const Rec& b) { return a.recv_ns < b.recv_ns; });
+        const std::int64_t taken_at = wall_now_ns();
+        const std::size_t before = pending.size();
+        for (auto& r : readers) r->take(pending);
+        if (pending.size() != before)
+          std::stable_sort(pending.begin(), pending.end(),
+                           [](const Rec& a, const Rec& b) { return a.recv_ns < b.recv_ns; });
         const auto now = std::chrono::steady_clock::now();
-        for (const auto& r : batch) {
+        std::size_t n = 0;
+        for (; n < pending.size(); ++n) {
+          const Rec& r = pending[n];
+          if (!stopping && r.recv_ns > taken_at - holdback_ns) break;
           std::int64_t log = r.recv_ns;
-          if (log < last_log) {  // another reader's sample taken later but received earlier
+          if (log < last_log) {  // became takeable more than `holdback` after its reception
             log = last_log;
-            ++clamped;
+            ++st.clamped;
           }
           last_log = log;
+          if (st.messages == 0) st.first_log = log;
+          st.last_log = log;
+          ++st.messages;
+          st.payload_bytes += r.data.size();
+          if (!r.durable) {
+            const double lag_ms = 1e-6 * static_cast<double>(r.recv_ns - r.src_ns);
+            ++st.lag_count;
+            st.lag_sum_ms += lag_ms;
+            st.lag_max_ms = std::max(st.lag_max_ms, lag_ms);
+          }
           writer.write(r.channel, ++seqs[r.channel], static_cast<std::uint64_t>(log),
                        static_cast<std::uint64_t>(std::max<std::int64_t>(r.src_ns, 0)), r.data);
           if (!chunk_open) {
@@ -366,6 +495,7 @@ int record(const Common& c, const RecordOptions& o) {
             open_since = now;
           }
         }
+        pending.erase(pending.begin(), pending.begin() + static_cast<std::ptrdiff_t>(n));
         if (chunk_open && now - open_since >= chunk_age) {
           writer.flush_chunk();
           chunk_open = false;
@@ -386,16 +516,17 @@ int record(const Common& c, const RecordOptions& o) {
   stop.store(true);
   wake.notify();
   worker.join();
-  std::uint64_t lost = 0;
-  std::vector<std::pair<std::string, std::uint64_t>> counts;
   for (auto& r : readers) {
-    counts.emplace_back(r->topic, r->count);
+    st.counts.emplace_back(r->topic, r->count);
+    st.serialize_failures += r->serialize_failures;
     fdds::SampleLostStatus s;
-    if (r->reader->get_sample_lost_status(s) == ReturnCode::RETCODE_OK) lost += static_cast<std::uint64_t>(s.total_count);
+    const std::uint64_t lost =
+        r->reader->get_sample_lost_status(s) == ReturnCode::RETCODE_OK ? static_cast<std::uint64_t>(s.total_count) : 0;
+    st.lost += lost;
+    st.lost_per_topic.emplace_back(r->topic, lost);
   }
   readers.clear();
   part.reset();
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (!failure.empty()) {
     spdlog::error("recording failed: {}", failure);
     try {
@@ -404,12 +535,13 @@ int record(const Common& c, const RecordOptions& o) {
     }
     return 1;
   }
-  const std::uint64_t messages = writer.message_count();
   writer.close();
-  const std::uint64_t bytes = writer.bytes_written();
-  spdlog::info("recorded {} messages in {} chunks, {} bytes, {:.1f} s to {}{}", messages, writer.chunk_count(), bytes,
-               seconds, file, lost ? fmt::format(" ({} samples reported lost by DDS)", lost) : std::string());
-  write_report(o.report, o, file, messages, bytes, seconds, clamped, lost, counts);
+  st.bytes = writer.bytes_written();
+  st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  spdlog::info("recorded {} messages in {} chunks, {} bytes, {:.1f} s to {}{}", st.messages, writer.chunk_count(),
+               st.bytes, st.seconds, file,
+               st.lost ? fmt::format(" ({} samples reported lost by DDS)", st.lost) : std::string());
+  write_report(o.report, o, file, st);
   return 0;
 }
 

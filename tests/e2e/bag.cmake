@@ -3,10 +3,8 @@
 # lockstep_replay), hence the even domains.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(UUV_BAG_ARTIFACTS ${CMAKE_BINARY_DIR}/tests/bag/artifacts)
-# lockstep_replay (replaying a recording into a fresh controller, exact commands) is written
-# but not registered: the replay stalls between processes (see the project notes); the
-# @mcap/core check and the plot smoke test use its recording, so they wait for it too.
 set(UUV_E2E_BAG_CASES
+  lockstep_replay:86
   burst_10k:82
   kill9_recover:84
 )
@@ -20,3 +18,7 @@ foreach(entry ${UUV_E2E_BAG_CASES})
             --artifacts ${UUV_BAG_ARTIFACTS})
   set_tests_properties(e2e_bag_${name} PROPERTIES LABELS "dds;e2e" TIMEOUT 400 RUN_SERIAL TRUE)
 endforeach()
+# lockstep_replay leaves its recording in ${UUV_BAG_ARTIFACTS} (lockstep.mcap + .expect):
+# the @mcap/core check and the plot smoke test (tests/bag/CMakeLists.txt) read it, so they
+# require this fixture (ctest runs the setup first, and skips them if it fails).
+set_tests_properties(e2e_bag_lockstep_replay PROPERTIES FIXTURES_SETUP uuv_bag_lockstep_recording)

@@ -34,16 +34,34 @@ def case(fn):
 
 
 class BagStack(Stack):
-    def start_raw(self, name, exe, args):
-        """Starts a program without the common service options."""
+    """Stack with programs started without the common options, and an optional nice value
+    for the services (not for the recorder, see lockstep_replay)."""
+
+    def __init__(self, *a, nice=0, **kw):
+        super().__init__(*a, **kw)
+        self.nice = nice
+
+    def popen(self, name, cmd, nice=0):
         log_path = os.path.join(self.tmp, name + ".log")
         log = open(log_path, "ab", buffering=0)
-        cmd = [os.path.join(self.bin, exe)] + list(args)
         env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=self.profiles)
         p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                             start_new_session=True, env=env)
+                             start_new_session=True, env=env,
+                             preexec_fn=(lambda: os.nice(nice)) if nice else None)
         self.procs[name] = p
         self.logs[name] = log_path
+        return p
+
+    def start(self, name, exe, extra=(), vehicle_id="e2e-1"):
+        cmd = [os.path.join(self.bin, exe)] + self.common(vehicle_id) + list(extra)
+        p = self.popen(name, cmd, self.nice)
+        print(f"  started {name} (pid {p.pid}{f', nice {self.nice}' if self.nice else ''}): "
+              f"{' '.join(cmd[:1] + list(extra))}")
+        return p
+
+    def start_raw(self, name, exe, args):
+        """Starts a program without the common service options."""
+        p = self.popen(name, [os.path.join(self.bin, exe)] + list(args))
         print(f"  started {name} (pid {p.pid}): {' '.join([exe] + list(args))}")
         return p
 
@@ -57,15 +75,9 @@ def bag(args, *cmd, check_rc=True, timeout=120):
 
 
 def start_recorder(s, out, extra=()):
-    """uuv_bag record with the common options (subcommand first)."""
-    log_path = os.path.join(s.tmp, "recorder.log")
-    log = open(log_path, "ab", buffering=0)
+    """uuv_bag record with the common options (subcommand first), never niced."""
     cmd = [os.path.join(s.bin, "uuv_bag"), "record", "-o", out] + s.common() + list(extra)
-    env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=s.profiles)
-    p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
-                         start_new_session=True, env=env)
-    s.procs["recorder"] = p
-    s.logs["recorder"] = log_path
+    p = s.popen("recorder", cmd)
     print(f"  started recorder (pid {p.pid}): uuv_bag record -o {out} {' '.join(extra)}")
     s.wait_for_log("recorder", "recording", 30)
     return p
@@ -92,20 +104,52 @@ def info_of(args, path):
     return out, total, topics
 
 
+def wait_recorder_matched(s, topics, timeout=30):
+    """Waits until the recorder logged a matched writer on every topic of `topics`."""
+    for t in topics:
+        s.wait_for_log("recorder", f"{t}: 1 writer(s) matched", timeout)
+
+
+def seq_gaps(seqs):
+    """Missing values in 1..max(seqs)."""
+    have = set(seqs)
+    return [q for q in range(1, max(have) + 1) if q not in have] if have else []
+
+
 @case
 def lockstep_replay(args, tmp):
     """Record a lockstep run; replay states + setpoints into a fresh controller: same commands."""
-    s = BagStack(args, tmp, rate=100, clock="lockstep")
-    duration = 10.0
+    # The lockstep loop steps as fast as the simulator, controller and generator answer each
+    # other (1-3 kHz here) and never waits for the recorder, a third party that must keep up with
+    # ~5 samples per step. On a loaded 2-core machine the services therefore run at nice 10:
+    # the loop slows down (the results are the same, it is lockstep) rather than outrun
+    # the recorder.
+    s = BagStack(args, tmp, rate=100, clock="lockstep", nice=10)
+    steps = 1000  # states recorded and replayed, at least
+    # The simulator runs 20 % longer: when it exits, its participant goes and with it any of
+    # its samples still queued at the recorder (received, not processed yet: the recorder
+    # can lag by a few hundred steps on a loaded machine). The recording then ends before
+    # the simulator's last states; play --lockstep stops there.
+    duration = 1.2 * steps / 100
     rec = os.path.join(tmp, "lockstep.mcap")
     m = mission(tmp, [{"depth": 6.0, "mode": "time-optimal", "hold": 1.0}])
+    if args.artifacts:  # the tests that use the recording must not find an older one
+        for name in ("lockstep.mcap", "lockstep.expect"):
+            if os.path.exists(os.path.join(args.artifacts, name)):
+                os.remove(os.path.join(args.artifacts, name))
     try:
         start_recorder(s, rec, ["--report", os.path.join(tmp, "record.json")])
+        # The lockstep loop never waits for the recorder, so it is held until the recorder
+        # has matched every writer: without a goal the generator writes no setpoint, the
+        # controller waits for the first one and the simulator republishes state 0. The
+        # goal (transient-local) then starts the run.
         s.start("trajectory_generator", "uuv_trajectory_generator")
         s.start("controller", "uuv_controller")
-        s.start("mission_planner", "uuv_mission_planner", ["--mission", m])
-        time.sleep(1.0)  # let the recorder match the others before the simulator starts
         s.start("plant_simulator", "uuv_plant_simulator", ["--duration", str(duration)])
+        wait_recorder_matched(s, ["uuv/vehicle_state", "uuv/depth_setpoint", "uuv/thrust_command",
+                                  "uuv/goal_status"])
+        time.sleep(0.5)  # the writers' side of the same matches
+        s.start("mission_planner", "uuv_mission_planner", ["--mission", m])
         rc = s.wait("plant_simulator", 240)
         check(rc == 0, f"lockstep simulator finished its {duration} s (exit {rc})")
         time.sleep(0.5)
@@ -114,14 +158,28 @@ def lockstep_replay(args, tmp):
     finally:
         s.stop_all()
     with open(os.path.join(tmp, "record.json")) as f:
-        print("  record report:", json.dumps(json.load(f)))
+        rep = json.load(f)
+    print("  record report:", json.dumps(rep))
     out, total, topics = info_of(args, rec)
     check("index:       indexed" in out, "the recording is indexed (summary)")
-    check(topics.get("uuv/vehicle_state", 0) >= duration * 100, f"{topics.get('uuv/vehicle_state')} states recorded")
+    check(rep["messages_dropped"] == 0, f"the recorder dropped no sample ({rep['messages_dropped']})")
+    last = {}
+    for topic, name in (("uuv/vehicle_state", "states"), ("uuv/depth_setpoint", "setpoints")):
+        path = os.path.join(tmp, name + ".csv")
+        bag(args, "export", rec, "--topic", topic, "--csv", path)
+        seqs = [int(r["seq"]) for r in read_csv(path)]
+        gaps = seq_gaps(seqs)
+        check(seqs and not gaps, f"every {name[:-1]} from seq 1 to {max(seqs or [0])} is in the recording "
+                                 f"(missing: {gaps[:10]})")
+        last[name] = max(seqs)
+    check(last["states"] > steps, f"states up to seq {last['states']} recorded (at least {steps} steps; the "
+                                  f"simulator made {int(round(duration * 100))})")
     rec_cmd = os.path.join(tmp, "rec_commands.csv")
     bag(args, "export", rec, "--topic", "uuv/thrust_command", "--csv", rec_cmd)
-    recorded = [r for r in read_csv(rec_cmd) if int(r["state_seq"]) != 0]
-    check(len(recorded) >= duration * 100, f"{len(recorded)} recorded ThrustCommands answering a state")
+    recorded = [r for r in read_csv(rec_cmd) if 0 < int(r["state_seq"]) <= last["states"]]
+    answered = {int(r["state_seq"]) for r in recorded}
+    check(len(answered) == last["states"],
+          f"{len(recorded)} recorded ThrustCommands answer every recorded state ({len(answered)} of {last['states']})")
 
     # Replay into a fresh controller, alone, on its own domain.
     args2 = argparse.Namespace(**vars(args))
