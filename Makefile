@@ -58,6 +58,7 @@ bench: deps
 	cmake --build $(BUILD)-bench -j$(JOBS)
 	$(BUILD)-bench/bin/bench_core --benchmark_color=false
 	python3 bench/loop_bench.py --bin $(BUILD)-bench/bin --repo . --json $(BUILD)-bench/loop_bench.json
+	python3 bench/record_bench.py --bin $(BUILD)-bench/bin --repo . --json $(BUILD)-bench/record_bench.json
 
 # docker-compose config for every profile, paths and runtime libraries, launch splits.
 deploy-check: build

@@ -17,7 +17,7 @@ namespace uuv::dds {
 /// Registers the XTypes TypeObjects of every topic type before discovery starts: a
 /// participant that meets remote endpoints of types it never registered can make Fast DDS
 /// 2.9 log spurious "DYN_TYPES Error applying annotation to member" lines.
-void register_all_type_objects() {
+inline void register_all_type_objects() {
   TopicTraits<msg::DepthGoal>::register_type_object();
   TopicTraits<msg::GoalStatus>::register_type_object();
   TopicTraits<msg::DepthSetpoint>::register_type_object();
