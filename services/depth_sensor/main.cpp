@@ -28,6 +28,9 @@
 //  --report JSON: states, readings, dropped (garbled lines), out_of_range, dropouts,
 //    invalid_events, invalid_ticks, overruns, deadline_missed_offered, cpu_s, rss_bytes,
 //    duration_s, backend. A one-line summary log with the same numbers.
+#include <pthread.h>
+#include <signal.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,6 +47,7 @@
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/participant.hpp"
 #include "uuv/dds/publisher.hpp"
+#include "uuv/dds/service_io.hpp"
 #include "uuv/dds/signals.hpp"
 #include "uuv/service/service.hpp"
 #include "uuv/vehicle/depth_filter.hpp"
@@ -78,7 +82,12 @@ enum class Invalid { kNone, kStartup, kDropout, kOutOfRange };
 class DepthSensor {
  public:
   DepthSensor(Context& ctx, const Options& o, const SensorConfig& cfg)
-      : ctx_(ctx), o_(o), cfg_(cfg), filter_(cfg.kalman), participant_(participant_options(ctx)),
+      : ctx_(ctx),
+        o_(o),
+        cfg_(cfg),
+        filter_(cfg.kalman),
+        // The TypeObjects first, the participant second: see register_types_first().
+        participant_((register_types_first(), participant_options(ctx))),
         state_pub_(participant_, writer_options(ctx)) {}
 
   bool open_outputs() {
@@ -151,6 +160,17 @@ class DepthSensor {
   }
 
  private:
+  // Fast DDS 2.9.1's TypeObjectFactory::get_instance() is not thread safe: it publishes the
+  // singleton BEFORE it registers the builtin annotation types. Its first call used to be
+  // the VehicleState TypeObject registration of the Publisher below, i.e. AFTER the
+  // participant existed; a peer's endpoint discovered meanwhile (the controller and the
+  // driver start together with us in vehicle.yaml) made the receive thread build a dynamic
+  // type from the half-initialised factory (PDP::check_and_notify_type_discovery ->
+  // TypeObjectFactory::apply_member_annotations -> DynamicType::get_all_members): SIGSEGV at
+  // start-up. Registering every topic type here, while no Fast DDS thread runs yet, makes the
+  // first call single threaded (and gives discovery the types of all peers' endpoints).
+  static void register_types_first() { dds::register_all_type_objects(); }
+
   static dds::ParticipantOptions participant_options(const Context& ctx) {
     dds::ParticipantOptions p;
     p.domain_id = ctx.domain_id;
@@ -322,6 +342,16 @@ int main(int argc, char** argv) {
                      "file: exit once the recording has ended (after the dropout timeout)");
       },
       [&](service::Context& ctx) -> int {
+        // service::run has installed the SIGINT/SIGTERM handlers. A parent may have started
+        // us with both signals blocked (tests/e2e/e2e_vehicle.py depth_sensor_start_stop
+        // does, to signal us at any moment from the exec on): unblock them now, so that a
+        // pending or later signal always reaches the handler (clean exit 0, outputs
+        // written) instead of staying blocked for good.
+        sigset_t stop_signals;
+        sigemptyset(&stop_signals);
+        sigaddset(&stop_signals, SIGINT);
+        sigaddset(&stop_signals, SIGTERM);
+        pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
         if (ctx.clock != service::Clock::Realtime) {
           std::fprintf(stderr, "%s: --clock lockstep is not supported (a real sensor runs in "
                                "real time; use uuv_plant_simulator for lockstep)\n",

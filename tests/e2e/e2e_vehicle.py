@@ -382,6 +382,30 @@ def depth_sensor_serial_pty(args, tmp):
           f"filter re-initialised on resume (first depths {seg[1][0]:.3f} m, {seg[2][0]:.3f} m)")
 
 
+def describe_rc(rc):
+    if rc < 0:
+        import signal
+        return f"killed by {signal.Signals(-rc).name}"
+    return f"exit {rc}"
+
+
+def wait_watching(s, name, timeout, watched):
+    """Stack.wait(name, timeout), failing as soon as one of `watched` (services that must
+    outlive `name`) has ended, with that service's status and log tail."""
+    end = time.time() + timeout
+    while True:
+        rc = s.procs[name].poll()
+        if rc is not None:
+            return rc
+        for w in watched:
+            wrc = s.procs[w].poll()
+            if wrc is not None:
+                raise Failure(f"{w} ended before {name} finished ({describe_rc(wrc)})\n{s.tail(w)}")
+        if time.time() > end:
+            raise Failure(f"{name} did not finish within {timeout} s\n{s.tail(name)}")
+        time.sleep(0.1)
+
+
 @case
 def file_sensor_mission(args, tmp):
     """Closed loop with the file sensor and the log driver (with the driver config). The
@@ -406,7 +430,11 @@ def file_sensor_mission(args, tmp):
                 ["--backend", "file", "--csv", os.path.join(args.repo, "configs/vehicle/dive_pressure.csv"),
                  "--sensor-config", os.path.join(args.repo, "configs/vehicle/depth_sensor.yaml"),
                  "--trace", os.path.join(tmp, "sensor.csv")])
-        rc = s.wait("mission_planner", 90)
+        # Every other service must outlive the mission: a dead one (the depth sensor used to
+        # die by SIGSEGV at start-up, see depth_sensor_start_stop) fails the case at once
+        # with its own exit status and log, not 30-90 s later as a planner time-out.
+        rc = wait_watching(s, "mission_planner", 90,
+                           ("depth_sensor", "controller", "trajectory_generator", "thruster_driver"))
         check(rc == 0, f"mission completed (exit {rc})\n{s.tail('mission_planner')}")
     finally:
         s.stop_all()
@@ -417,6 +445,113 @@ def file_sensor_mission(args, tmp):
     rows = read_csv(driver_csv)
     active = [r for r in rows if r["mode"] == "active"]
     check(len(active) > 100, f"the driver applied the controller's commands ({len(active)} active ticks)")
+
+
+def _block_stop_signals():
+    """preexec_fn: the child starts with SIGINT/SIGTERM blocked (inherited over exec); a
+    signal sent before the service installed its handlers stays pending until the service
+    unblocks it, right after installing them (uuv_depth_sensor's main)."""
+    import signal
+    signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})
+
+
+@case
+def depth_sensor_start_stop(args, tmp):
+    """Regression test of a start-up SIGSEGV (Fast DDS 2.9.1 TypeObjectFactory race: a peer's
+    endpoint discovered while the sensor registered its first TypeObject). With a controller
+    and a driver on the domain, rounds of sensors are started together and each is stopped
+    by SIGINT or SIGTERM at a random moment (seeded; from the exec to well after the first
+    state): every one must exit 0 (never die by a signal) and write its report.
+    UUV_START_STOP_ROUNDS (default 30) and UUV_START_STOP_SEED (default 20261212)."""
+    import random
+    import signal
+    rounds = int(os.environ.get("UUV_START_STOP_ROUNDS", "30"))
+    seed = int(os.environ.get("UUV_START_STOP_SEED", "20261212"))
+    per_round = 3
+    rng = random.Random(seed)
+    print(f"  {rounds} rounds of {per_round} sensors, seed {seed}")
+    s = Stack(args, tmp)
+    exe = os.path.join(args.bin, "uuv_depth_sensor")
+    csv_path = os.path.join(args.repo, "configs/vehicle/dive_pressure.csv")
+    sensor_cfg = os.path.join(args.repo, "configs/vehicle/depth_sensor.yaml")
+    env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=s.profiles)
+    bad = []
+    codes = {}
+    live = []
+    try:
+        # Peers with endpoints of every vehicle-side type: their discovery data reaches each
+        # new sensor during its start-up (the launch of vehicle.yaml starts all three at once).
+        # The driver first, alone on the domain: it registers its TypeObjects only after
+        # creating its participant (services/thruster_driver/main.cpp), i.e. it has the same
+        # start-up race, which this case is not about.
+        s.start("thruster_driver", "uuv_thruster_driver", ["--backend", "log"])
+        s.wait_for_log("thruster_driver", "log backend", 20)
+        s.start("controller", "uuv_controller")
+        s.wait_for_log("controller", "realtime clock", 20)
+        time.sleep(0.5)
+        for r in range(rounds):
+            procs = []
+            for j in range(per_round):
+                name = f"sensor_{r}_{j}"
+                report = os.path.join(tmp, name + ".json")
+                log = open(os.path.join(tmp, name + ".log"), "wb")
+                cmd = [exe] + s.common(f"ss-{j}") + ["--backend", "file", "--csv", csv_path,
+                                                     "--sensor-config", sensor_cfg, "--report", report]
+                p = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                     start_new_session=True, env=env,
+                                     preexec_fn=_block_stop_signals)
+                log.close()
+                live.append(p)
+                # Mostly inside the start-up (participant creation, discovery), some later.
+                delay = rng.uniform(0.0, 0.4) if rng.random() < 0.8 else rng.uniform(0.4, 1.5)
+                sig = rng.choice([signal.SIGINT, signal.SIGTERM])
+                procs.append((name, p, report, delay, sig))
+            t0 = time.monotonic()
+            for name, p, report, delay, sig in sorted(procs, key=lambda x: x[3]):
+                time.sleep(max(0.0, t0 + delay - time.monotonic()))
+                try:
+                    os.kill(p.pid, sig)
+                except ProcessLookupError:
+                    pass
+            for name, p, report, delay, sig in procs:
+                try:
+                    rc = p.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    rc = "timeout"
+                    os.killpg(p.pid, signal.SIGKILL)
+                    p.wait()
+                live.remove(p)
+                codes[rc] = codes.get(rc, 0) + 1
+                what = f"{name}: {signal.Signals(sig).name} after {delay * 1e3:.0f} ms"
+                if rc != 0:
+                    why = describe_rc(rc) if isinstance(rc, int) else rc
+                    bad.append(f"{what}: {why}")
+                    print(f"  BAD {what}: {why}", flush=True)
+                    continue
+                try:
+                    with open(report) as f:
+                        json.load(f)
+                except (OSError, ValueError) as e:
+                    bad.append(f"{what}: exit 0 but no valid report ({e})")
+            for peer in ("controller", "thruster_driver"):
+                if s.procs[peer].poll() is not None:
+                    raise Failure(f"peer {peer} ended during the test ({describe_rc(s.procs[peer].returncode)})"
+                                  f"\n{s.tail(peer)}")
+            if bad:  # one failing round is enough (a hanging sensor costs 20 s each)
+                rounds = r + 1
+                break
+    finally:
+        for p in live:
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+            p.wait()
+        s.stop_all()
+    print(f"  exit codes: {codes}")
+    n = rounds * per_round
+    check(not bad, f"{n} sensors stopped by SIGINT/SIGTERM at random moments: {n - len(bad)} exited 0 "
+          f"with their report" + ("" if not bad else f", {len(bad)} did not:\n    " + "\n    ".join(bad)))
 
 
 @case

@@ -6,6 +6,7 @@ set(UUV_E2E_VEHICLE_CASES
   depth_sensor_serial_pty:72
   file_sensor_mission:73
   pca9685_no_bus:74
+  depth_sensor_start_stop:75
 )
 foreach(entry ${UUV_E2E_VEHICLE_CASES})
   string(REPLACE ":" ";" parts ${entry})

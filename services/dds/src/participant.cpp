@@ -6,6 +6,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/topic/qos/TopicQos.hpp>
+#include <fastrtps/types/TypeObjectFactory.h>
 #include <fstream>
 #include <utility>
 
@@ -28,6 +29,20 @@ namespace detail {
 
 ParticipantCore::ParticipantCore(const ParticipantOptions& options)
     : profiles_file_(resolve_profiles_file(options.profiles_file)) {
+  // Fast DDS 2.9.1's TypeObjectFactory::get_instance() is not thread safe: it publishes the
+  // singleton before registering the builtin annotation types. If the first call came after
+  // the participant exists (e.g. from a topic's TypeObject registration), a receive thread
+  // that discovers a remote endpoint could build a dynamic type from the half-initialised
+  // factory and crash (seen as SIGSEGV in the depth sensor and the thruster driver at
+  // start-up). Create it here, on this thread, before any participant; then register every
+  // topic type (a peer's types are known before discovery starts).
+  eprosima::fastrtps::types::TypeObjectFactory::get_instance();
+  TopicTraits<msg::DepthGoal>::register_type_object();
+  TopicTraits<msg::GoalStatus>::register_type_object();
+  TopicTraits<msg::DepthSetpoint>::register_type_object();
+  TopicTraits<msg::VehicleState>::register_type_object();
+  TopicTraits<msg::ThrustCommand>::register_type_object();
+  TopicTraits<msg::ThrusterStatus>::register_type_object();
   const std::string where = "(profiles file '" + profiles_file_ + "', participant profile '" +
                             options.participant_profile + "', domain " +
                             std::to_string(options.domain_id) + ")";
