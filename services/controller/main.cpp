@@ -312,6 +312,7 @@ class ControllerService {
     while (!dds::shutdown_requested()) {
       std::this_thread::sleep_until(
           std::min(next, SteadyClock::now() + std::chrono::milliseconds(50)));
+      if (dds::shutdown_requested()) break;  // the peers stop too: not a lost state
       std::lock_guard<std::mutex> lock(mu_);
       next = check_no_state(SteadyClock::now());
     }

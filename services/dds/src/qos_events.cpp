@@ -1,5 +1,7 @@
 #include "uuv/dds/qos_events.hpp"
 
+#include "uuv/dds/signals.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -125,8 +127,11 @@ void EventSink::report(QosEventKind kind, int64_t total_count, int64_t total_cha
                        current);
           break;
         default:
-          spdlog::warn("uuv::dds {} '{}': {} (total {}, {} more not logged)", role_, topic_,
-                       to_string(kind), total_count, suppressed);
+          // While this process shuts down its peers usually do too (a launcher stops them
+          // all at once): their missed deadlines are expected, so only at debug level.
+          spdlog::log(shutdown_requested() ? spdlog::level::debug : spdlog::level::warn,
+                      "uuv::dds {} '{}': {} (total {}, {} more not logged)", role_, topic_,
+                      to_string(kind), total_count, suppressed);
           break;
       }
     } else {
