@@ -71,9 +71,6 @@ int recover(const std::string& in, const std::string& out);
 
 // ---- shared helpers (record.cpp) -----------------------------------------------------
 
-/// Registers the XTypes TypeObjects of every topic type (before discovery starts).
-void register_all_type_objects();
-
 /// Participant for uuv_bag on the common options' domain and profiles.
 std::unique_ptr<dds::Participant> make_participant(const Common& c, const std::string& name);
 

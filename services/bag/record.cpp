@@ -52,15 +52,6 @@ std::int64_t wall_now_ns() {
       .count();
 }
 
-void register_all_type_objects() {
-  dds::TopicTraits<msg::DepthGoal>::register_type_object();
-  dds::TopicTraits<msg::GoalStatus>::register_type_object();
-  dds::TopicTraits<msg::DepthSetpoint>::register_type_object();
-  dds::TopicTraits<msg::VehicleState>::register_type_object();
-  dds::TopicTraits<msg::ThrustCommand>::register_type_object();
-  dds::TopicTraits<msg::ThrusterStatus>::register_type_object();
-}
-
 namespace {
 
 /// Participant profile of uuv_bag when the stack's profile uses Fast DDS' built-in
@@ -136,7 +127,6 @@ std::string bag_participant_profile(const std::string& profiles_file) {
 }  // namespace
 
 std::unique_ptr<dds::Participant> make_participant(const Common& c, const std::string& name) {
-  register_all_type_objects();
   dds::ParticipantOptions po;
   po.domain_id = c.domain_id;
   po.profiles_file = c.profiles_file;

@@ -21,7 +21,7 @@
 //  - no state for one deadline (after states had flowed): FAILSAFE_NO_STATE with 0 N, one
 //    command per deadline period while states are missing.
 // The per-state path allocates nothing and logs nothing: buffers are reserved up front, no
-// message is default-constructed (see take_into), and a mode change is logged after the
+// command message is reused (dds::fill), and a mode change is logged after the
 // command has been written.
 // The report (--report, JSON, written at exit): states, commands, modes histogram,
 // setpoint waits, cpu_s, rss_bytes.
@@ -135,21 +135,6 @@ void write_report(const std::string& path, const Stats& s, const service::Contex
 }
 
 using dds::DataWakeup;
-using dds::register_all_type_objects;
-using dds::take_into;
-
-/// dds::to_msg(ThrustSample) into a persistent message (no construction, see take_into).
-void fill(msg::ThrustCommand& m, const stack::ThrustSample& t) {
-  m.stamp_ns(t.stamp_ns);
-  m.seq(t.seq);
-  m.heave_force_n(t.heave_force_n);
-  m.mode(dds::to_msg(t.mode));
-  m.s_mps(t.s_mps);
-  m.state_seq(t.state_seq);
-  m.state_step_k(t.state_step_k);
-  m.state_stamp_ns(t.state_stamp_ns);
-  m.setpoint_seq(t.setpoint_seq);
-}
 
 class ControllerService {
  public:
@@ -160,13 +145,12 @@ class ControllerService {
         listener_(!lockstep_ && a.dispatch == "listener"),
         me_(ctx.vehicle_id),
         deadline_(ctx.deadline_ns()),
-        part_((register_all_type_objects(),
-               dds::ParticipantOptions{ctx.domain_id, ctx.profiles_file,
-                                       std::string(dds::kParticipantProfile), ctx.name})),
+        part_(dds::ParticipantOptions{ctx.domain_id, ctx.profiles_file,
+                                      std::string(dds::kParticipantProfile), ctx.name}),
         commands_(part_, periodic(ctx, dds::Role::kWriter)),
         ctl_(ctx.vehicle, a.on_setpoint_loss == "surface" ? stack::ControllerCore::SetpointLoss::Surface
                                                           : stack::ControllerCore::SetpointLoss::Hold) {
-    state_buf_.reserve(512);  // > the readers' max_samples: take_into never reallocates
+    state_buf_.reserve(512);  // > the readers' max_samples: take_all never reallocates
     sp_buf_.reserve(512);
     cmd_msg_ = dds::to_msg(stack::ThrustSample{}, me_);  // the key (vehicle id) is set once
   }
@@ -218,7 +202,7 @@ class ControllerService {
   /// Takes every buffered setpoint of this vehicle into the core.
   void take_setpoints() {
     sp_buf_.clear();
-    take_into(*setpoints_, sp_scratch_, sp_buf_);
+    setpoints_->take_all(sp_buf_);
     for (const auto& m : sp_buf_) {
       if (m.vehicle_id() != me_) continue;
       ctl_.on_setpoint(dds::from_msg(m));
@@ -254,7 +238,7 @@ class ControllerService {
       t.state_step_k = s->step_k;
       t.state_stamp_ns = s->stamp_ns;
     }
-    fill(cmd_msg_, t);
+    dds::fill(cmd_msg_, t);
     commands_.write(cmd_msg_);
     ++st_.commands;
     ++st_.modes[mode_index(c.mode)];
@@ -295,7 +279,7 @@ class ControllerService {
     if (!accepting_.load(std::memory_order_acquire)) return;
     std::lock_guard<std::mutex> lock(mu_);
     state_buf_.clear();
-    take_into(*states_, state_scratch_, state_buf_);
+    states_->take_all(state_buf_);
     const msg::VehicleState* newest = nullptr;
     for (const auto& m : state_buf_) {
       if (m.vehicle_id() != me_) continue;
@@ -349,7 +333,7 @@ class ControllerService {
       state_wake_.wait(deadline_);
       take_setpoints();
       state_buf_.clear();
-      take_into(*states_, state_scratch_, state_buf_);
+      states_->take_all(state_buf_);
       const msg::VehicleState* newest = nullptr;
       for (const auto& m : state_buf_) {
         if (m.vehicle_id() != me_) continue;
@@ -381,8 +365,6 @@ class ControllerService {
   Stats st_;
   std::vector<msg::VehicleState> state_buf_;
   std::vector<msg::DepthSetpoint> sp_buf_;
-  msg::VehicleState state_scratch_;
-  msg::DepthSetpoint sp_scratch_;
   msg::ThrustCommand cmd_msg_;
   std::uint64_t seq_ = 0;
   bool setpoint_ever_ = false, have_state_ = false;

@@ -86,8 +86,7 @@ class DepthSensor {
         o_(o),
         cfg_(cfg),
         filter_(cfg.kalman),
-        // The TypeObjects first, the participant second: see register_types_first().
-        participant_((register_types_first(), participant_options(ctx))),
+        participant_(participant_options(ctx)),
         state_pub_(participant_, writer_options(ctx)) {}
 
   bool open_outputs() {
@@ -160,17 +159,6 @@ class DepthSensor {
   }
 
  private:
-  // Fast DDS 2.9.1's TypeObjectFactory::get_instance() is not thread safe: it publishes the
-  // singleton BEFORE it registers the builtin annotation types. Its first call used to be
-  // the VehicleState TypeObject registration of the Publisher below, i.e. AFTER the
-  // participant existed; a peer's endpoint discovered meanwhile (the controller and the
-  // driver start together with us in vehicle.yaml) made the receive thread build a dynamic
-  // type from the half-initialised factory (PDP::check_and_notify_type_discovery ->
-  // TypeObjectFactory::apply_member_annotations -> DynamicType::get_all_members): SIGSEGV at
-  // start-up. Registering every topic type here, while no Fast DDS thread runs yet, makes the
-  // first call single threaded (and gives discovery the types of all peers' endpoints).
-  static void register_types_first() { dds::register_all_type_objects(); }
-
   static dds::ParticipantOptions participant_options(const Context& ctx) {
     dds::ParticipantOptions p;
     p.domain_id = ctx.domain_id;

@@ -78,18 +78,6 @@ std::uint32_t time_based_id() {
   return id < 1'000'000 ? id + 1'000'000 : id;
 }
 
-/// Registers the XTypes TypeObjects of every topic type before discovery starts: a
-/// participant that meets remote endpoints of types it never registered can make Fast DDS
-/// 2.9 log spurious "DYN_TYPES Error applying annotation to member" lines.
-void register_all_type_objects() {
-  dds::TopicTraits<msg::DepthGoal>::register_type_object();
-  dds::TopicTraits<msg::GoalStatus>::register_type_object();
-  dds::TopicTraits<msg::DepthSetpoint>::register_type_object();
-  dds::TopicTraits<msg::VehicleState>::register_type_object();
-  dds::TopicTraits<msg::ThrustCommand>::register_type_object();
-  dds::TopicTraits<msg::ThrusterStatus>::register_type_object();
-}
-
 int run_goal(service::Context& ctx, const Args& a) {
   stack::Goal g;
   if (!parse_double(a.depth, g.depth_m)) {
@@ -101,7 +89,6 @@ int run_goal(service::Context& ctx, const Args& a) {
   g.id = a.goal_id != 0 ? a.goal_id : time_based_id();
   g.seq = 1;
 
-  register_all_type_objects();
   dds::Participant part(dds::ParticipantOptions{ctx.domain_id, ctx.profiles_file,
                                                 std::string(dds::kParticipantProfile), ctx.name});
   dds::Subscriber<msg::GoalStatus> status_in(part);  // command_state

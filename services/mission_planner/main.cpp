@@ -182,8 +182,6 @@ void print_table(const std::vector<config::MissionLeg>& legs,
 }
 
 using dds::DataWakeup;
-using dds::register_all_type_objects;
-using dds::take_into;
 
 int run_planner(service::Context& ctx, const Args& a) {
   const auto started = SteadyClock::now();
@@ -205,7 +203,6 @@ int run_planner(service::Context& ctx, const Args& a) {
   std::vector<stack::MissionLegSpec> legs(spec.legs.begin(), spec.legs.end());
   stack::MissionSequencer seq(legs, ctx.vehicle.energy, id_base);
 
-  register_all_type_objects();
   dds::Participant part(dds::ParticipantOptions{ctx.domain_id, ctx.profiles_file,
                                                 std::string(dds::kParticipantProfile), ctx.name});
   dds::Publisher<msg::DepthGoal> goal_out(part);     // command_state
@@ -243,10 +240,6 @@ int run_planner(service::Context& ctx, const Args& a) {
   state_buf.reserve(512);
   sp_buf.reserve(512);
   cmd_buf.reserve(512);
-  msg::GoalStatus st_scratch;
-  msg::VehicleState state_scratch;
-  msg::DepthSetpoint sp_scratch;
-  msg::ThrustCommand cmd_scratch;
   Result result;
 
   auto publish_goal = [&] {
@@ -277,12 +270,12 @@ int run_planner(service::Context& ctx, const Args& a) {
     wake.wait(wait_step);
 
     sp_buf.clear();
-    take_into(sp_in, sp_scratch, sp_buf);
+    sp_in.take_all(sp_buf);
     for (const auto& m : sp_buf)
       if (m.vehicle_id() == me) seq.on_setpoint(dds::from_msg(m));
 
     st_buf.clear();
-    take_into(status_in, st_scratch, st_buf);
+    status_in.take_all(st_buf);
     for (const auto& m : st_buf) {
       if (m.vehicle_id() != me) continue;
       const stack::GoalStatusUpdate u = dds::from_msg(m);
@@ -296,14 +289,14 @@ int run_planner(service::Context& ctx, const Args& a) {
     }
 
     cmd_buf.clear();
-    take_into(cmd_in, cmd_scratch, cmd_buf);
+    cmd_in.take_all(cmd_buf);
     for (const auto& m : cmd_buf)
       if (m.vehicle_id() == me) pending_cmds.push_back(dds::from_msg(m));
 
     // States and commands interleaved in time: before state k the sequencer must see the
     // commands answering states < k (energy over k-1 -> k), after it the command for k.
     state_buf.clear();
-    take_into(state_in, state_scratch, state_buf);
+    state_in.take_all(state_buf);
     for (const auto& m : state_buf) {
       if (m.vehicle_id() != me) continue;
       const stack::StateSample s = dds::from_msg(m);

@@ -90,26 +90,10 @@ void write_report(const std::string& path, const Stats& s, const service::Contex
 }
 
 using dds::DataWakeup;
-using dds::register_all_type_objects;
-using dds::take_into;
-
-/// dds::to_msg(SetpointSample) into a persistent message (no construction, see take_into).
-void fill(msg::DepthSetpoint& m, const stack::SetpointSample& x) {
-  m.stamp_ns(x.stamp_ns);
-  m.seq(x.seq);
-  m.goal_id(x.goal_id);
-  m.segment_index(x.sp.segment < 0 ? 0u : static_cast<std::uint32_t>(x.sp.segment));
-  m.depth_m(x.sp.depth_m);
-  m.velocity_mps(x.sp.velocity_mps);
-  m.accel_mps2(x.sp.accel_mps2);
-  m.thrust_ff_n(x.sp.thrust_n);
-  m.valid_until_ns(x.valid_until_ns);
-}
 
 int run_generator(service::Context& ctx, const Args& a) {
   const auto started = std::chrono::steady_clock::now();
   const bool lockstep = ctx.clock == service::Clock::Lockstep;
-  register_all_type_objects();
   dds::Participant part(dds::ParticipantOptions{ctx.domain_id, ctx.profiles_file,
                                                 std::string(dds::kParticipantProfile), ctx.name});
   dds::Subscriber<msg::DepthGoal> goals(part);  // command_state
@@ -138,7 +122,6 @@ int run_generator(service::Context& ctx, const Args& a) {
   std::vector<stack::GoalStatusUpdate> sts;
   state_buf.reserve(512);
   sps.reserve(64);
-  msg::VehicleState state_scratch;
   msg::DepthSetpoint sp_msg = dds::to_msg(stack::SetpointSample{}, me);  // key set once
   sts.reserve(8);
 
@@ -199,7 +182,7 @@ int run_generator(service::Context& ctx, const Args& a) {
     }
 
     state_buf.clear();
-    take_into(states, state_scratch, state_buf);
+    states.take_all(state_buf);
     // Realtime with a backlog (the generator was starved of CPU): every state still goes
     // through the core in order, but only the newest one's setpoints are published - the
     // older ones are for times the controller has already answered, and a burst of them
@@ -218,7 +201,7 @@ int run_generator(service::Context& ctx, const Args& a) {
       gen.on_state(s, sps, sts);
       if (lockstep || &m == newest) {
         for (const auto& x : sps) {
-          fill(sp_msg, x);
+          dds::fill(sp_msg, x);
           setpoints.write(sp_msg);
         }
         st.setpoints += sps.size();

@@ -233,9 +233,9 @@ inline stack::GoalStatusUpdate from_msg(const msg::GoalStatus& m) {
   return u;
 }
 
-inline msg::DepthSetpoint to_msg(const stack::SetpointSample& s, std::string_view vehicle_id) {
-  msg::DepthSetpoint m;
-  m.vehicle_id(detail::bounded<kMaxVehicleIdLength>(vehicle_id));
+/// Every field but the key (vehicle_id): a publisher that reuses one message per vehicle
+/// fills it without touching the key's string (no allocation per sample).
+inline void fill(msg::DepthSetpoint& m, const stack::SetpointSample& s) {
   m.stamp_ns(s.stamp_ns);
   m.seq(s.seq);
   m.goal_id(s.goal_id);
@@ -245,6 +245,12 @@ inline msg::DepthSetpoint to_msg(const stack::SetpointSample& s, std::string_vie
   m.accel_mps2(s.sp.accel_mps2);
   m.thrust_ff_n(s.sp.thrust_n);
   m.valid_until_ns(s.valid_until_ns);
+}
+
+inline msg::DepthSetpoint to_msg(const stack::SetpointSample& s, std::string_view vehicle_id) {
+  msg::DepthSetpoint m;
+  m.vehicle_id(detail::bounded<kMaxVehicleIdLength>(vehicle_id));
+  fill(m, s);
   return m;
 }
 
@@ -292,9 +298,8 @@ inline stack::StateSample from_msg(const msg::VehicleState& m) {
   return s;
 }
 
-inline msg::ThrustCommand to_msg(const stack::ThrustSample& s, std::string_view vehicle_id) {
-  msg::ThrustCommand m;
-  m.vehicle_id(detail::bounded<kMaxVehicleIdLength>(vehicle_id));
+/// Every field but the key (vehicle_id), as fill(DepthSetpoint&, ...).
+inline void fill(msg::ThrustCommand& m, const stack::ThrustSample& s) {
   m.stamp_ns(s.stamp_ns);
   m.seq(s.seq);
   m.heave_force_n(s.heave_force_n);
@@ -304,6 +309,12 @@ inline msg::ThrustCommand to_msg(const stack::ThrustSample& s, std::string_view 
   m.state_step_k(s.state_step_k);
   m.state_stamp_ns(s.state_stamp_ns);
   m.setpoint_seq(s.setpoint_seq);
+}
+
+inline msg::ThrustCommand to_msg(const stack::ThrustSample& s, std::string_view vehicle_id) {
+  msg::ThrustCommand m;
+  m.vehicle_id(detail::bounded<kMaxVehicleIdLength>(vehicle_id));
+  fill(m, s);
   return m;
 }
 

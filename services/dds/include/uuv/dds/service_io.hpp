@@ -1,30 +1,11 @@
 // Helpers the services share for their DDS input loops (see services/README.md).
 #pragma once
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include <chrono>
 #include <condition_variable>
-#include <cstddef>
 #include <mutex>
-#include <vector>
-
-#include "uuv/dds/subscriber.hpp"
-#include "uuv/dds/topics.hpp"
 
 namespace uuv::dds {
-
-/// Registers the XTypes TypeObjects of every topic type before discovery starts: a
-/// participant that meets remote endpoints of types it never registered can make Fast DDS
-/// 2.9 log spurious "DYN_TYPES Error applying annotation to member" lines.
-inline void register_all_type_objects() {
-  TopicTraits<msg::DepthGoal>::register_type_object();
-  TopicTraits<msg::GoalStatus>::register_type_object();
-  TopicTraits<msg::DepthSetpoint>::register_type_object();
-  TopicTraits<msg::VehicleState>::register_type_object();
-  TopicTraits<msg::ThrustCommand>::register_type_object();
-  TopicTraits<msg::ThrusterStatus>::register_type_object();
-}
 
 /// Wakes a service's main loop when a reader gets data (set as the reader's data callback;
 /// runs on the Fast DDS thread, only flags and notifies). Used instead of
@@ -55,23 +36,5 @@ class DataWakeup {
   std::condition_variable cv_;
   bool ready_ = false;
 };
-
-/// Takes every available valid sample of `sub` and appends copies to `out`, without
-/// default-constructing a message: the generated (fastddsgen -typeobject) default
-/// constructor of every uuv::msg type re-registers its XTypes TypeObjects, which costs
-/// ~12 us and heap allocations per call (Subscriber::take_all and dds::to_msg each
-/// construct one). `scratch` is the reused receive buffer; copies do not re-register.
-template <class T>
-std::size_t take_into(Subscriber<T>& sub, T& scratch, std::vector<T>& out) {
-  eprosima::fastdds::dds::SampleInfo info;
-  std::size_t n = 0;
-  while (sub.native()->take_next_sample(&scratch, &info) ==
-         eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-    if (!info.valid_data) continue;
-    out.push_back(scratch);
-    ++n;
-  }
-  return n;
-}
 
 }  // namespace uuv::dds

@@ -107,6 +107,12 @@ constexpr TopicInfo topic_info() {
   return {TopicTraits<T>::kName, TopicTraits<T>::kTypeName, TopicTraits<T>::kQos};
 }
 
+/// Creates Fast DDS' TypeObjectFactory and registers the XTypes TypeObjects of every topic
+/// type. ParticipantCore calls it before each participant exists (see participant.cpp: the
+/// factory is not thread safe in 2.9.1, and peers' endpoint types must be known before
+/// discovery); services need not call it themselves.
+void register_all_type_objects();
+
 inline constexpr std::array<TopicInfo, 6> kAllTopics = {
     topic_info<msg::DepthGoal>(),     topic_info<msg::GoalStatus>(),
     topic_info<msg::DepthSetpoint>(), topic_info<msg::VehicleState>(),
