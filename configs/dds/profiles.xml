@@ -26,12 +26,12 @@
     <!--
       Transport: UDPv4 only (loopback included), no shared memory.
       Fast DDS 2.9.1's shared-memory transport does not reliably recover when a process is
-      killed (kill -9, a crash, power loss of a payload computer) and restarted: its port
-      segments outlive the process, and the restarted controller sometimes never received the
-      setpoint writer's discovery data (its reader stayed unmatched while the writer reported
-      a match), so it stayed IDLE. Measured here with 20-25 kill -9 / restart cycles per
-      transport (tests/e2e kill_controller scenario): SHM 1-16 failures and 3-5 s to tracking, UDP 0
-      failures and 2.2-2.8 s (bounded by the 3 s lease below). Cf. eProsima/Fast-DDS#2057,
+      killed (kill -9, a crash, power loss of a payload computer) and restarted (likely cause:
+      its port segments outlive the process): the restarted controller sometimes never matched
+      the setpoint writer (its reader stayed unmatched while the writer reported a match), so
+      it stayed IDLE. Measured here with kill -9 / restart 0.3 s later, 25 cycles per
+      transport: SHM 1 failure and 3-5 s to tracking, UDP 0 failures and 2.2-2.8 s (bounded by
+      the 3 s lease below); tests/e2e restart_controller_repeatedly: SHM 1 of 15 failed. Cf. eProsima/Fast-DDS#2057,
       #2811, #5053. UDP over loopback was also faster in the bare ping-pong of `make bench`.
       To try SHM anyway on one host: delete <userTransports> and <useBuiltinTransports> below.
     -->
