@@ -3,7 +3,7 @@
 
   secure_bench.py --bin build/bin [--repo .] [--launches 20] [--open-launches 5]
                   [--standby-trials 10] [--standby-control-trials 5] [--stress-bursts 5]
-                  [--seed 1] [--domain 226] [--json out.json]
+                  [--seed 1] [--domain 226] [--rt] [--json out.json]
 
 1. Start-up: --launches consecutive SECURED launches of sim.yaml (DDS-Security, a keystore
    made here with uuv_keys) and --open-launches open ones, alternating; each must complete
@@ -73,7 +73,12 @@ def make_keystore(bin_dir, repo, work):
     return ks
 
 
-def make_launch(repo, work, tag, domain, mission_text, keystore, standby, fastdds_log=None, watchdog_ms=None):
+# --rt: the loop's two ends at SCHED_FIFO, as vehicle.yaml / hil.yaml run the vehicle side.
+RT_PRIORITY = {"plant_simulator": 85, "controller": 80, "controller_standby": 80}
+
+
+def make_launch(repo, work, tag, domain, mission_text, keystore, standby, fastdds_log=None, watchdog_ms=None,
+                rt=False):
     src = os.path.join(repo, "configs", "launch", "sim_standby.yaml" if standby else "sim.yaml")
     spec = yaml.safe_load(open(src))
     launch_dir = os.path.join(repo, "configs", "launch")
@@ -99,6 +104,8 @@ def make_launch(repo, work, tag, domain, mission_text, keystore, standby, fastdd
             args += ["--report", os.path.join(run_dir, s["name"] + ".json")]
         if watchdog_ms and s["name"] == "plant_simulator":
             args += ["--command-watchdog", str(watchdog_ms)]
+        if rt and s["name"] in RT_PRIORITY:
+            args += ["--rt-priority", str(RT_PRIORITY[s["name"]])]
         s["args"] = args
     path = os.path.join(run_dir, "launch.yaml")
     with open(path, "w") as f:
@@ -336,6 +343,9 @@ def main():
     ap.add_argument("--stress-bursts", type=int, default=0, help="handshake stress bursts per discovery mode")
     ap.add_argument("--stress-participants", type=int, default=10)
     ap.add_argument("--stress-seconds", type=float, default=8.0)
+    ap.add_argument("--rt", action="store_true",
+                    help="secured and open: the simulator and the controller at SCHED_FIFO (--rt-priority "
+                         "85 / 80, as the vehicle side runs), the topside at normal priority")
     ap.add_argument("--json")
     a = ap.parse_args()
     bin_dir, repo = os.path.abspath(a.bin), os.path.abspath(a.repo)
@@ -351,7 +361,7 @@ def main():
             order.append(("open", i))
     for mode, i in order:
         launch, run_dir = make_launch(repo, work, f"{mode}_{i:02d}", a.domain, SHORT_MISSION,
-                                      ks if mode == "secured" else None, False, a.fastdds_log)
+                                      ks if mode == "secured" else None, False, a.fastdds_log, rt=a.rt)
         r = run_once(bin_dir, launch, run_dir, a.timeout)
         runs[mode].append(r)
         lat = r["latency_us"] or {}

@@ -163,7 +163,9 @@ services:
   # the symlinks /hil/esc and /hil/pressure are in the shared volume hil-devices. Every
   # container runs as uid 10001: the slaves (mode 600) are theirs only. The driver and the
   # sensor start once the emulator is healthy (its devices exist). The driver's output as it
-  # arrived on the ESC line: /recordings/hil_pwm.csv.
+  # arrived on the ESC line: /recordings/hil_pwm.csv; the water (the plant's depth, velocity
+  # and applied force at every 1 ms step, ~3 MB per minute), to judge the vehicle side
+  # against: /recordings/hil_trace.csv.
   vehicle_emulator:
     <<: *uuv
     profiles: [hil]
@@ -178,7 +180,7 @@ services:
               --driver-config, /opt/uuv/configs/vehicle/driver.yaml,
               --sensor-config, /opt/uuv/configs/vehicle/depth_sensor.yaml,
               --ptmx, /dev/uuv-ptmx, --esc-link, /hil/esc, --sensor-link, /hil/pressure,
-              --pwm-log, /recordings/hil_pwm.csv]
+              --pwm-log, /recordings/hil_pwm.csv, --trace, /recordings/hil_trace.csv]
     healthcheck:
       <<: *health
       interval: 2s

@@ -1,12 +1,13 @@
 // uuv_trajectory_generator — goals in, publish-ahead setpoints and goal status out.
 //
 //   uuv_trajectory_generator [common options] [--lead N] [--replan-threshold M]
-//                            [--dispatch listener|loop] [--report FILE]
+//                            [--reference-start M] [--dispatch listener|loop] [--report FILE]
 //
 // A thin shell over uuv::stack::TrajectoryGeneratorCore (protocol: services/README.md, step 2):
 //  - DepthGoal (command_state: reliable + transient local, so a restarted generator gets the
 //    active goal): checked at once (a bad goal is REJECTED with the reason, the active plan
-//    continues); an acceptable goal is planned from the next state;
+//    continues); an acceptable one is planned at the next state, from the reference if the
+//    vehicle is within --reference-start of it (realtime: starting `lead` periods later);
 //  - VehicleState k: plans a pending goal, replans when |z - z_d| > --replan-threshold,
 //    reports REACHED, and publishes the setpoints for t_{k+1} .. t_{k+lead} (and t_k when a
 //    plan starts at state k); in realtime after a backlog only the newest state's setpoints
@@ -39,7 +40,7 @@ namespace {
 
 struct Args {
   int lead = 0;  ///< 0: kLeadRealtime / kLeadLockstep
-  double replan_threshold_m = 0.25, goal_delay_s = 1.0;
+  double replan_threshold_m = 0.25, goal_delay_s = 1.0, reference_start_m = 0.02;
 };
 
 class Generator : service::ServiceBase {
@@ -96,6 +97,8 @@ class Generator : service::ServiceBase {
     // A sample stays usable for 50 ms (5 periods at 100 Hz), and never less than 5 periods.
     o.valid_for_ns = std::max<stack::Nanos>(50'000'000, 5 * ctx.period_ns);
     o.replan_threshold_m = a.replan_threshold_m;
+    o.reference_start_m = a.reference_start_m;
+    o.reference_start_periods = ctx.lockstep() ? 0 : o.lead;  // the first setpoints ahead of their time
     return o;
   }
 
@@ -237,6 +240,8 @@ int main(int argc, char** argv) {
     app.add_option("--replan-threshold", a.replan_threshold_m,
                    "replan from the state when |z - z_d| exceeds this [m]")
         ->check(CLI::PositiveNumber);
+    app.add_option("--reference-start", a.reference_start_m, "plan a goal from the reference (the active plan) "
+                   "when |z - z_d| <= this, else from the state; 0: always from the state [m]")->check(CLI::Range(0.0, 10.0));
     app.add_option("--goal-delay", a.goal_delay_s,
                    "lockstep: a goal decided at state time t starts at t + this (deterministic runs) [s]")
         ->check(CLI::Range(0.0, 60.0));

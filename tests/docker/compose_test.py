@@ -10,7 +10,9 @@ Per profile: `docker-compose up --abort-on-container-exit --exit-code-from missi
 exit 0; every service of the profile healthy at least once (polled from `docker ps`); the
 recording copied out of the `recordings` volume and validated (`uuv_bag info` in the image:
 indexed, vehicle_state and thrust_command recorded; and @mcap/core's verify.cjs when node and
-tests/mcap/verify/node_modules exist); the planner's report: every leg done (hil: within 12 mm while real time was kept);
+tests/mcap/verify/node_modules exist); the planner's report: every leg done; hil, while real
+time was kept: every leg's true tracking error (the emulator's hil_trace.csv against the
+recorded setpoints, tests/e2e/hil_truth.py) within 5 mm and the planner's figure within 8 mm;
 hil: the ESC line (hil_pwm.csv) neutral until the driver armed, thrust after. Then `down
 --volumes` and a check that no container or volume of the run is left.
 
@@ -33,11 +35,17 @@ import tempfile
 import threading
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "e2e"))
+from hil_truth import truth  # noqa: E402
+
 SKIP = 77
-# hil legs: 12 mm (the issue's 5 mm is not reached: tests/e2e/e2e_hil.py), judged only while the loop kept real time
-# (the summaries of the emulator and the depth sensor: no plant step / tick more than 10 ms
-# late), else only LOOSE_BOUND_HIL_M, said so. UUV_HIL_LEG_BOUND_M overrides the bound.
-LEG_BOUND_HIL_M = float(os.environ.get("UUV_HIL_LEG_BOUND_M", "0.012"))
+# hil legs, as tests/e2e/e2e_hil.py: the TRUE tracking error (the emulator's plant trace
+# against the plan) within LEG_BOUND_HIL_M (the issue's 5 mm) and the planner's figure (on the
+# estimate, with the filter's noise) within EST_LEG_BOUND_HIL_M, judged only while the loop
+# kept real time (the summaries of the emulator and the depth sensor: no plant step / tick
+# more than 10 ms late), else only LOOSE_BOUND_HIL_M, said so.
+LEG_BOUND_HIL_M = float(os.environ.get("UUV_HIL_LEG_BOUND_M", "0.005"))
+EST_LEG_BOUND_HIL_M = float(os.environ.get("UUV_HIL_EST_LEG_BOUND_M", "0.008"))
 LOOSE_BOUND_HIL_M = 0.3
 REALTIME_OVERRUNS = 0
 ENGINE_SOCK = "/run/uuv-docker/docker.sock"
@@ -164,17 +172,44 @@ def late_steps(up_log):
     return n
 
 
-def check_report(rec_dir, profile, hil_bound=LEG_BOUND_HIL_M):
+def check_report(rec_dir, profile, hil_bound=EST_LEG_BOUND_HIL_M):
+    """Every leg done; hil: the planner's figure (on the estimate) within hil_bound. Returns
+    the worst leg's figure and the legs."""
     with open(os.path.join(rec_dir, "mission_report.json")) as f:
         rep = json.load(f)
     worst = 0.0
     for i, leg in enumerate(rep["legs"]):
         worst = max(worst, leg["max_depth_err_m"])
-        log(f"    leg {i + 1}: max |z - setpoint| {leg['max_depth_err_m'] * 1e3:.2f} mm, done {leg['done']}")
+        log(f"    leg {i + 1}: max |z - setpoint| {leg['max_depth_err_m'] * 1e3:.2f} mm (planner, on the estimate), "
+            f"done {leg['done']}")
         check(leg["done"], f"{profile}: leg {i + 1} done")
         if profile == "hil":
-            check(leg["max_depth_err_m"] <= hil_bound, f"hil: leg {i + 1} within {hil_bound * 1e3:.0f} mm")
-    return worst
+            check(leg["max_depth_err_m"] <= hil_bound, f"hil: leg {i + 1}, planner's figure within {hil_bound * 1e3:.0f} mm")
+    return worst, rep["legs"]
+
+
+def check_truth(env, image, rec_dir, mcap, legs, bound):
+    """hil: each leg's TRUE tracking error (hil_trace.csv, the water, against the recorded
+    setpoints; uuv_bag export in the image) within bound. Returns the worst."""
+    out = os.path.join(rec_dir, "export")
+    os.makedirs(out, exist_ok=True)
+    os.chmod(out, 0o777)  # the image's user writes here
+    rows = {}
+    for topic in ("uuv/depth_setpoint", "uuv/vehicle_state"):
+        name = topic.replace("/", "_") + ".csv"
+        r = run(["docker", "run", "--rm", "--network", "none", "-v", f"{rec_dir}:/r:ro", "-v", f"{out}:/o", image,
+                 "uuv_bag", "export", f"/r/{mcap}", "--topic", topic, "--csv", f"/o/{name}"], env=env, timeout=300)
+        check(r.returncode == 0, f"uuv_bag export {topic} (in the image): exit {r.returncode} {r.stderr.strip()[-300:]}")
+        rows[topic] = read_csv(os.path.join(out, name))
+    est = truth(read_csv(os.path.join(rec_dir, "hil_trace.csv")), read_csv(os.path.join(rec_dir, "hil_pwm.csv")),
+                rows["uuv/depth_setpoint"], rows["uuv/vehicle_state"])
+    errs = [est["true_err"].get(int(leg["goal_id"])) for leg in legs]
+    log("    true tracking error per leg (the emulator's depth against the plan): " +
+        " / ".join("-" if e is None else f"{e * 1e3:.2f}" for e in errs) + " mm")
+    for i, e in enumerate(errs):
+        check(e is not None and e <= bound, f"hil: leg {i + 1} true tracking error "
+              f"{'-' if e is None else round(e * 1e3, 2)} mm within {bound * 1e3:.0f} mm")
+    return max(errs)
 
 
 def check_arming(rec_dir):
@@ -225,7 +260,7 @@ def run_profile(args, env, dc, src, image, profile, domain, tmp):
         r = run(["docker", "cp", f"{cid}:/recordings", rec_dir], env=env)
         check(r.returncode == 0, f"[{profile}] recordings copied out of the volume: {r.stderr.strip()}")
         figures["recording"] = validate_recording(env, image, rec_dir, args.repo)
-        bound = LEG_BOUND_HIL_M
+        bound, est_bound = LEG_BOUND_HIL_M, EST_LEG_BOUND_HIL_M
         if profile == "hil":
             # The summaries are written at the stop, after `up` stopped following the logs.
             svc_log = os.path.join(tmp, "hil_services.log")
@@ -234,13 +269,17 @@ def run_profile(args, env, dc, src, image, profile, domain, tmp):
                                stdout=out, stderr=subprocess.STDOUT, env=penv, timeout=120)
             figures["late_steps"] = late_steps(svc_log)
             if figures["late_steps"] > REALTIME_OVERRUNS:
-                bound = LOOSE_BOUND_HIL_M
+                bound = est_bound = LOOSE_BOUND_HIL_M
                 log(f"  hil: {figures['late_steps']} emulator steps / depth-sensor ticks > 10 ms late: real time NOT "
-                    f"kept (machine loaded); {LEG_BOUND_HIL_M * 1e3:.0f} mm not judged, only {bound * 1e3:.0f} mm")
+                    f"kept (machine loaded); {LEG_BOUND_HIL_M * 1e3:.0f} / {EST_LEG_BOUND_HIL_M * 1e3:.0f} mm not "
+                    f"judged, only {bound * 1e3:.0f} mm")
             else:
                 log("  hil: real time kept (no emulator step, no depth-sensor tick > 10 ms late)")
-        figures["worst_leg_error_mm"] = round(1e3 * check_report(rec_dir, profile, bound), 2)
+        worst, legs = check_report(rec_dir, profile, est_bound)
+        figures["worst_leg_error_mm"] = round(1e3 * worst, 2)
         if profile == "hil":
+            figures["worst_leg_true_error_mm"] = round(1e3 * check_truth(env, image, rec_dir, figures["recording"],
+                                                                          legs, bound), 2)
             check_arming(rec_dir)
     finally:
         watch.close()

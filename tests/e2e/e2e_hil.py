@@ -24,21 +24,24 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e import Failure, Stack, check, run_cases, read_csv  # noqa: E402
+from hil_truth import truth  # noqa: E402
 
 CASES = {}
-# Every leg's max |depth - setpoint| (the planner report's max_depth_err_m, on the published
-# estimate) within LEG_BOUND_M — judged only while the loop kept real time: no plant step of
-# the emulator and no tick of the depth sensor more than 10 ms late (the "overruns" of their
-# summaries). A stall of the machine (other jobs; it starves even SCHED_FIFO threads) freezes
-# the emulated water and bunches the readings: at 0.8 m/s a 12 ms stall alone moved a leg's
-# error by 5 mm (measured). Then the run says so and asserts only LOOSE_BOUND_M (the loop
-# stays bounded). Override with UUV_HIL_LEG_BOUND_M. The estimator's errors against the
-# emulator's true plant state are printed (and bounded the same way: ESTIMATOR_V_RMS_MPS).
-# The issue's goal is 5 mm; measured with the model-based filter on runs that (nearly) kept
-# real time: worst legs 5.3-7.7 mm (legs 3.1-7.7 mm; the leg starts of the time-optimal plans,
-# ~100 N thrust steps that reach the ESCs 2-9 ms after the filter assumes, and the estimate's
-# 0.9 mm RMS noise on a metric taken on the estimate). Asserted: 12 mm (the worst x ~1.5).
-LEG_BOUND_M = float(os.environ.get("UUV_HIL_LEG_BOUND_M", "0.012"))
+# Every leg's TRUE tracking error — max |z - z_d| of the emulator's plant depth (the water,
+# which the vehicle side never sees) against the plan — within LEG_BOUND_M (the issue's 5 mm),
+# and the planner's figure (its report's max_depth_err_m, taken on the published estimate, so
+# it carries the filter's noise: 0.9 mm RMS, 3 mm peaks) within EST_LEG_BOUND_M. Both are
+# judged only while the loop kept real time: no plant step of the emulator and no tick of the
+# depth sensor more than 10 ms late (the "overruns" of their summaries). A stall of the
+# machine (other jobs; it starves even SCHED_FIFO threads) freezes the emulated water and
+# bunches the readings: at 0.8 m/s a 12 ms stall alone moved a leg's error by 5 mm
+# (measured). Then the run says so and asserts only LOOSE_BOUND_M (the loop stays bounded).
+# Override with UUV_HIL_LEG_BOUND_M / UUV_HIL_EST_LEG_BOUND_M. Measured (session 7, 10 runs,
+# a new goal planned from the reference): true 1.0-2.9 mm per leg (worst: leg 1, from the
+# surface), the planner's 3.9-5.3 mm; before (from the measured state): true 1.4-6.2 mm,
+# the planner's 3.0-8.3 mm.
+LEG_BOUND_M = float(os.environ.get("UUV_HIL_LEG_BOUND_M", "0.005"))
+EST_LEG_BOUND_M = float(os.environ.get("UUV_HIL_EST_LEG_BOUND_M", "0.008"))
 LOOSE_BOUND_M = 0.3
 REALTIME_OVERRUNS = 0    # emulator plant steps + depth-sensor ticks more than 10 ms late
 ESTIMATOR_V_RMS_MPS = 0.03  # the model-based filter: ~6 mm/s; the old constant-acceleration one: ~94 mm/s
@@ -83,41 +86,12 @@ def export(args, mcap, topic, tmp):
 
 
 def estimator_errors(args, tmp):
-    """Published states (recording) against the emulator's plant trace at the same wall time:
-    the emulator's run time maps to the wall clock through hil_pwm.csv (t_s, wall_ns)."""
-    import bisect
-    trace = [r for r in read_csv(os.path.join(tmp, "emulator_trace.csv")) if r.get("age_s")]
-    pwm = read_csv(os.path.join(tmp, "hil_pwm.csv"))
-    offs = sorted(int(r["wall_ns"]) - float(r["t_s"]) * 1e9 for r in pwm)
-    off = offs[len(offs) // 2]
-    te = [float(r["t_s"]) for r in trace]
-    ze = [float(r["z"]) for r in trace]
-    ve = [float(r["v"]) for r in trace]
-    # The setpoint for each stamp (the newest sample of it): the TRUE tracking error per goal,
-    # the emulator's depth against the plan, beside the planner's (taken on the estimate).
-    sp = {}
-    for r in export(args, os.path.join(tmp, "latest.mcap"), "uuv/depth_setpoint", tmp):
-        t = int(r["stamp_ns"])
-        if t not in sp or int(r["seq"]) > int(sp[t]["seq"]):
-            sp[t] = r
-    ez, ev, true_err = [], [], {}
-    for r in export(args, os.path.join(tmp, "latest.mcap"), "uuv/vehicle_state", tmp):
-        t = (int(r["stamp_ns"]) - off) / 1e9
-        i = bisect.bisect_left(te, t)
-        if t < 3.0 or i <= 0 or i >= len(te):
-            continue
-        f = (t - te[i - 1]) / (te[i] - te[i - 1])
-        z_true = ze[i - 1] + f * (ze[i] - ze[i - 1])
-        ez.append(float(r["depth_m"]) - z_true)
-        ev.append(float(r["velocity_mps"]) - (ve[i - 1] + f * (ve[i] - ve[i - 1])))
-        s = sp.get(int(r["stamp_ns"]))
-        if s is not None:
-            g = int(s["goal_id"])
-            true_err[g] = max(true_err.get(g, 0.0), abs(z_true - float(s["depth_m"])))
-    check(len(ez) > 1000, f"{len(ez)} published states matched to the plant trace")
-    rms = lambda x: (sum(e * e for e in x) / len(x)) ** 0.5
-    return {"n": len(ez), "z_rms": rms(ez), "v_rms": rms(ev), "z_max": max(map(abs, ez)), "v_max": max(map(abs, ev)),
-            "true_err": true_err}
+    """Published states and setpoints (recording) against the emulator's plant (hil_truth.py)."""
+    mcap = os.path.join(tmp, "latest.mcap")
+    est = truth(read_csv(os.path.join(tmp, "emulator_trace.csv")), read_csv(os.path.join(tmp, "hil_pwm.csv")),
+                export(args, mcap, "uuv/depth_setpoint", tmp), export(args, mcap, "uuv/vehicle_state", tmp))
+    check(est["n"] > 1000, f"{est['n']} published states matched to the plant trace")
+    return est
 
 
 def pulses(row):
@@ -155,11 +129,12 @@ def hil_launch_mission(args, tmp):
         late[name] = int(m.group(1))
     overruns = sum(late.values())
     realtime = overruns <= REALTIME_OVERRUNS
-    bound = LEG_BOUND_M if realtime else LOOSE_BOUND_M
+    bound = EST_LEG_BOUND_M if realtime else LOOSE_BOUND_M
     print(f"  late by > 10 ms: {late['vehicle_emulator']} emulator plant steps, {late['depth_sensor']} depth-sensor ticks: "
           + ("real time kept" if realtime else
              f"real time NOT kept (> {REALTIME_OVERRUNS}: the machine is loaded); the "
-             f"{LEG_BOUND_M * 1e3:.0f} mm bound is not judged, only {LOOSE_BOUND_M * 1e3:.0f} mm"))
+             f"{LEG_BOUND_M * 1e3:.0f} / {EST_LEG_BOUND_M * 1e3:.0f} mm bounds are not judged, only "
+             f"{LOOSE_BOUND_M * 1e3:.0f} mm"))
     worst = 0.0
     for i, leg in enumerate(rep["legs"]):
         err = leg["max_depth_err_m"]
@@ -167,8 +142,8 @@ def hil_launch_mission(args, tmp):
         print(f"  leg {i + 1}: target {leg.get('target_m')} m, max |z - setpoint| {err * 1e3:.2f} mm, "
               f"arrival {leg['actual_s']:.2f} s (plan {leg['planned_s']:.2f} s)")
         check(leg["done"], f"leg {i + 1} done")
-        check(err <= bound, f"leg {i + 1} max depth error {err * 1e3:.2f} mm <= {bound * 1e3:.0f} mm")
-    print(f"  worst leg error: {worst * 1e3:.2f} mm (goal 5 mm: {'met' if worst <= 0.005 else 'NOT met'})")
+        check(err <= bound, f"leg {i + 1} planner's depth error {err * 1e3:.2f} mm <= {bound * 1e3:.0f} mm")
+    print(f"  worst leg, the planner's figure (on the estimate): {worst * 1e3:.2f} mm")
     est = estimator_errors(args, tmp)
     print(f"  estimator vs the emulator's true plant state ({est['n']} states after 3 s): depth RMS "
           f"{est['z_rms'] * 1e3:.2f} mm (max {est['z_max'] * 1e3:.2f}), velocity RMS {est['v_rms'] * 1e3:.1f} mm/s "
@@ -178,6 +153,11 @@ def hil_launch_mission(args, tmp):
     print("  true tracking error per leg (the emulator's depth against the plan): " +
           " / ".join("-" if e is None else f"{e * 1e3:.2f}" for e in true_legs) + " mm (goal 5 mm: " +
           ("met" if all(e is not None and e <= 0.005 for e in true_legs) else "NOT met") + ")")
+    for i, e in enumerate(true_legs):
+        check(e is not None, f"leg {i + 1}: states matched to the plant trace")
+        check(e <= (LEG_BOUND_M if realtime else LOOSE_BOUND_M),
+              f"leg {i + 1} true tracking error {e * 1e3:.2f} mm <= "
+              f"{(LEG_BOUND_M if realtime else LOOSE_BOUND_M) * 1e3:.0f} mm")
     if realtime:
         check(est["v_rms"] <= ESTIMATOR_V_RMS_MPS,
               f"estimator velocity RMS {est['v_rms'] * 1e3:.1f} mm/s <= {ESTIMATOR_V_RMS_MPS * 1e3:.0f} mm/s")

@@ -81,3 +81,84 @@ TEST(StackGenerator, StatusLogCountsAndNamesEveryTransition) {
   EXPECT_EQ(log.replans, 1u);
   EXPECT_EQ(log.rejected, 1u);
 }
+
+namespace {
+// The generator fed states that sit `off_m` from its own reference (a vehicle tracking the
+// plan, with an estimate `off_m` away), until `until_ns`; returns the last state's stamp.
+Nanos track(TrajectoryGeneratorCore& gen, Nanos from_ns, Nanos until_ns, Nanos period, double off_m,
+            std::vector<SetpointSample>& sps, std::vector<GoalStatusUpdate>& st) {
+  Nanos t = from_ns;
+  for (; t <= until_ns; t += period) {
+    StateSample s;
+    s.stamp_ns = t;
+    s.seq = static_cast<std::uint64_t>(t / period) + 1;
+    if (gen.has_plan()) {
+      const core::Setpoint r = gen.plan()->evaluate(to_s(t - gen.plan_start_ns()));
+      s.depth_m = r.depth_m + off_m;
+      s.velocity_mps = r.velocity_mps;
+    }
+    sps.clear();
+    gen.on_state(s, sps, st);
+  }
+  return t - period;
+}
+}  // namespace
+
+// GIVEN a vehicle holding a reached goal (its estimate 3 mm off the reference) WHEN a new
+// goal arrives THEN it is planned from the reference, exactly the hold setpoint (4 m, at
+// rest), starting `reference_start_periods` after the state it was decided at; the window
+// before that start still carries the old plan (old goal id), so the reference is continuous.
+// AND a goal decided 5 cm off the reference (> reference_start_m), or with the option at 0,
+// is planned from the measured state at that state's own stamp (the old behaviour).
+TEST(StackGenerator, AGoalWhileTrackingStartsFromTheReferenceAfterTheLead) {
+  core::VehicleParams v;
+  const Nanos T = 10'000'000;
+  for (const double off : {0.003, 0.05}) {
+    for (const double ref_m : {0.02, 0.0}) {
+      SCOPED_TRACE("offset " + std::to_string(off) + " m, reference_start " + std::to_string(ref_m) + " m");
+      TrajectoryGeneratorCore::Options o{T, 2, 50'000'000, 0.25};
+      o.reference_start_m = ref_m;
+      o.reference_start_periods = 2;
+      TrajectoryGeneratorCore gen(v, o);
+      std::vector<SetpointSample> sps;
+      std::vector<GoalStatusUpdate> st;
+      gen.on_goal(Goal{1, 4.0, GoalKind::TimeOptimal, 0, 0}, nullptr);
+      Nanos t = track(gen, 0, 10 * T, T, 0.0, sps, st);  // the first goal: from the state, at t = 0
+      ASSERT_EQ(gen.plan_start_ns(), 0);
+      t = track(gen, t + T, from_s(12.0), T, off, sps, st);  // reached, holding 4 m
+      ASSERT_EQ(gen.active_goal(), 1u);
+      gen.on_goal(Goal{2, 6.0, GoalKind::TimeOptimal, 0, t}, nullptr);
+      st.clear();
+      t = track(gen, t + T, t + T, T, off, sps, st);  // the state the goal is decided at
+      ASSERT_EQ(gen.active_goal(), 2u);
+      ASSERT_GE(st.size(), 2u);
+      EXPECT_EQ(st[0].state, GoalState::Accepted);
+      const bool from_reference = off <= ref_m;
+      if (from_reference) {
+        EXPECT_EQ(gen.plan_start_ns(), t + 2 * T);
+        EXPECT_EQ(st[0].plan_start_ns, t + 2 * T);
+        const core::Setpoint p0 = gen.plan()->evaluate(0);
+        EXPECT_DOUBLE_EQ(p0.depth_m, 4.0);  // the hold setpoint, not the estimate 4.003
+        EXPECT_DOUBLE_EQ(p0.velocity_mps, 0.0);
+        ASSERT_EQ(sps.size(), 2u);  // t+T (old plan, goal 1), t+2T (the new plan's start)
+        EXPECT_EQ(sps[0].stamp_ns, t + T);
+        EXPECT_EQ(sps[0].goal_id, 1u);
+        EXPECT_DOUBLE_EQ(sps[0].sp.depth_m, 4.0);
+        EXPECT_EQ(sps[1].stamp_ns, t + 2 * T);
+        EXPECT_EQ(sps[1].goal_id, 2u);
+        EXPECT_DOUBLE_EQ(sps[1].sp.depth_m, 4.0);
+        EXPECT_GT(sps[1].sp.accel_mps2, 0.5);  // the time-optimal start: full thrust down
+      } else {
+        EXPECT_EQ(gen.plan_start_ns(), t);
+        EXPECT_NEAR(gen.plan()->evaluate(0).depth_m, 4.0 + off, 1e-12);  // from the estimate
+        ASSERT_EQ(sps.size(), 3u);  // t (the plan starts at this state), t+T, t+2T
+        EXPECT_EQ(sps[0].stamp_ns, t);
+        EXPECT_EQ(sps[0].goal_id, 2u);
+      }
+      // Either way the goal is flown: reached, then holding 6 m.
+      track(gen, t + T, t + from_s(10.0), T, 0.0, sps, st);
+      EXPECT_EQ(st.back().state, GoalState::Reached);
+      EXPECT_NEAR(sps.back().sp.depth_m, 6.0, 1e-9);
+    }
+  }
+}

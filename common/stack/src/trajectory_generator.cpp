@@ -48,13 +48,26 @@ void TrajectoryGeneratorCore::start_plan(const Goal& g, const StateSample& s,
     const Nanos t0 = replan ? goal_accept_ns_ : std::max(g.stamp_ns, Nanos{0});
     arrival = g.arrival_time_s - to_s(s.stamp_ns - t0);
   }
+  // From the reference (see Options::reference_start_m): a new goal while the vehicle
+  // tracks the active plan starts reference_start_periods later, from the active plan's
+  // setpoint at that time. Otherwise (no plan yet, a replan, off the reference): from the
+  // measured state, now.
+  StateSample from = s;
+  if (!replan && active_ && o_.reference_start_m > 0 &&
+      std::fabs(s.depth_m - reference(s.stamp_ns).depth_m) <= o_.reference_start_m) {
+    from.stamp_ns = s.stamp_ns + o_.reference_start_periods * o_.period_ns;
+    const core::Setpoint r = reference(from.stamp_ns);
+    from.depth_m = r.depth_m;
+    from.velocity_mps = r.velocity_mps;
+    from.accel_mps2 = r.accel_mps2;
+  }
   core::DepthPlan p;
   std::string why;
-  bool ok = plan_goal(v_, use, s, arrival, p, why);
+  bool ok = plan_goal(v_, use, from, arrival, p, why);
   if (!ok && late && g.kind == GoalKind::TimedArrival) {
     // The requested arrival can no longer be met after a restart: arrive as fast as possible.
     use.kind = GoalKind::TimeOptimal;
-    ok = plan_goal(v_, use, s, 0.0, p, why);
+    ok = plan_goal(v_, use, from, 0.0, p, why);
   }
   pending_.reset();
   if (!ok) {
@@ -65,9 +78,16 @@ void TrajectoryGeneratorCore::start_plan(const Goal& g, const StateSample& s,
   if (!replan && !(active_ && active_->id == g.id)) goal_accept_ns_ = s.stamp_ns;
   const bool preempt = active_ && active_->id != g.id && !reached_;
   if (preempt) out.push_back(status(*active_, GoalState::Aborted, "preempted by goal " + std::to_string(g.id)));
+  if (from.stamp_ns > s.stamp_ns) {  // the active plan runs on until the new one starts
+    prev_ = active_;
+    prev_plan_ = plan_;
+    prev_start_ns_ = plan_start_ns_;
+  } else {
+    prev_.reset();
+  }
   active_ = g;
   plan_ = p;
-  plan_start_ns_ = s.stamp_ns;
+  plan_start_ns_ = from.stamp_ns;
   reached_ = false;
   if (!replan) out.push_back(status(g, GoalState::Accepted));
   out.push_back(status(g, GoalState::Active, replan ? "replanned from the current state" : ""));
@@ -77,9 +97,15 @@ SetpointSample TrajectoryGeneratorCore::sample(Nanos t) const {
   SetpointSample s;
   s.stamp_ns = t;
   s.valid_until_ns = t + o_.valid_for_ns;
-  s.goal_id = active_->id;
-  s.sp = plan_.evaluate(to_s(t - plan_start_ns_));
+  const bool before = prev_ && t < plan_start_ns_;
+  s.goal_id = before ? prev_->id : active_->id;
+  s.sp = reference(t);
   return s;
+}
+
+core::Setpoint TrajectoryGeneratorCore::reference(Nanos t) const {
+  if (prev_ && t < plan_start_ns_) return prev_plan_.evaluate(to_s(t - prev_start_ns_));
+  return plan_.evaluate(to_s(t - plan_start_ns_));
 }
 
 void TrajectoryGeneratorCore::on_state(const StateSample& s, std::vector<SetpointSample>& sps,
@@ -90,8 +116,7 @@ void TrajectoryGeneratorCore::on_state(const StateSample& s, std::vector<Setpoin
     start_plan(*pending_, s, st, false);
     fresh = fresh || (active_ && plan_start_ns_ == s.stamp_ns);
   } else if (active_) {
-    const core::Setpoint d = plan_.evaluate(to_s(s.stamp_ns - plan_start_ns_));
-    if (std::fabs(s.depth_m - d.depth_m) > o_.replan_threshold_m) {
+    if (std::fabs(s.depth_m - reference(s.stamp_ns).depth_m) > o_.replan_threshold_m) {
       start_plan(*active_, s, st, true);  // e.g. after a controller outage
       fresh = true;
     }
@@ -101,7 +126,10 @@ void TrajectoryGeneratorCore::on_state(const StateSample& s, std::vector<Setpoin
     reached_ = true;
     st.push_back(status(*active_, GoalState::Reached));
   }
-  for (int j = fresh ? 0 : (o_.republish_window ? 1 : o_.lead); j <= o_.lead; ++j) {
+  // A plan that starts after this state (from the reference) replaces the window from the
+  // next stamp on; one that starts at it, from this state's own stamp.
+  const bool deferred = active_ && plan_start_ns_ > s.stamp_ns;
+  for (int j = fresh ? 0 : (o_.republish_window || deferred ? 1 : o_.lead); j <= o_.lead; ++j) {
     if (horizon_ns && s.stamp_ns + j * o_.period_ns >= *horizon_ns) break;
     SetpointSample x = sample(s.stamp_ns + j * o_.period_ns);
     x.seq = ++seq_;

@@ -25,6 +25,18 @@ class TrajectoryGeneratorCore {
     /// reader that lost one still gets it); false (lockstep: reliable, nothing is lost): only
     /// the new t_{k+lead}, the whole window only when a plan starts or replans.
     bool republish_window = true;
+    /// A new goal that arrives while the vehicle tracks the active plan (|z - z_d| at most
+    /// this) is planned from the active plan's setpoint (the reference), not from the
+    /// measured state: the new plan continues the reference exactly, so the estimate's noise
+    /// at that instant (1-3 mm in HIL) is not planned in as an error the controller must
+    /// take out while the thrusters step to the new plan's force. 0: always from the state.
+    double reference_start_m = 0.02;
+    /// Such a plan starts this many periods after the state it was decided at (the old plan
+    /// runs on until then), so its first setpoints reach the controller before their time
+    /// and the controller can lead the thrust step by its actuation latency
+    /// (ControllerCore::Options::actuation_latency_ns). Realtime: lead; lockstep: 0 (the
+    /// goal schedule already starts it in the future).
+    int reference_start_periods = 0;
   };
   TrajectoryGeneratorCore(const core::VehicleParams& v, const Options& o) : v_(v), o_(o) {}
 
@@ -49,6 +61,9 @@ class TrajectoryGeneratorCore {
 
  private:
   SetpointSample sample(Nanos t) const;
+  /// The reference at time t: the previous plan before the active one starts (a plan from
+  /// the reference starts in the future), the active plan from its start.
+  core::Setpoint reference(Nanos t) const;
   GoalStatusUpdate status(const Goal& g, GoalState st, std::string reason = {}) const;
   void start_plan(const Goal& g, const StateSample& s, std::vector<GoalStatusUpdate>& status,
                   bool replan);
@@ -58,6 +73,9 @@ class TrajectoryGeneratorCore {
   std::optional<Goal> pending_, active_;
   core::DepthPlan plan_;
   Nanos plan_start_ns_ = 0;
+  std::optional<Goal> prev_;  ///< the plan that runs until plan_start_ns_ (a deferred start)
+  core::DepthPlan prev_plan_;
+  Nanos prev_start_ns_ = 0;
   Nanos goal_accept_ns_ = 0;
   bool reached_ = false;
   std::uint32_t last_rejected_ = 0;
