@@ -12,7 +12,7 @@
 
 namespace uuv::stack {
 
-/// Trajectory generator: goal handling, planning from the current state, publish-ahead
+/// Trajectory generator: goal handling, planning from the reference or the state, publish-ahead
 /// setpoints for the next `lead` state times, goal status, replanning on divergence.
 class TrajectoryGeneratorCore {
  public:
