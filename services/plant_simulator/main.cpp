@@ -48,7 +48,7 @@ class Simulator {
         cmd_part_(lockstep_ ? std::make_optional<dds::Participant>(command_participant(ctx)) : std::nullopt),
         cmd_sub_(cmd_part_ ? *cmd_part_ : part_, service::periodic_endpoint(ctx, dds::Role::kReader),
                  lockstep_ ? std::function<void()>([this] { on_commands(); }) : std::function<void()>()),
-        status_pub_(part_),
+        status_pub_(part_, service::status_endpoint(ctx)),  // lockstep: no deadline
         stall_(1'000'000'000, stack::from_s(o.step_timeout_s)),
         report_(ctx),
         limit_(vehicle::step_limit(o.duration_s, ctx.rate_hz)),

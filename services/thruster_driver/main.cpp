@@ -98,7 +98,7 @@ int run_driver(service::Context& ctx, const Options& o) {
   dds::Participant part(service::participant_options(ctx));
   dds::Subscriber<msg::ThrustCommand> cmd_sub(part,
                                               service::periodic_endpoint(ctx, dds::Role::kReader));
-  dds::Publisher<msg::ThrusterStatus> status_pub(part);  // QoS class status
+  dds::Publisher<msg::ThrusterStatus> status_pub(part, service::status_endpoint(ctx));  // QoS class status
   const bool lockstep = ctx.clock == service::Clock::Lockstep;
   vehicle::ThrusterInterface thrust(contract_params(ctx, o, cfg), *backend, ctx.vehicle);
   const vehicle::ContractParams& cp = thrust.contract().params();

@@ -101,6 +101,12 @@ dds::EndpointOptions periodic_endpoint(const Context& ctx, dds::Role role, bool 
   return o;
 }
 
+dds::EndpointOptions status_endpoint(const Context& ctx) {
+  dds::EndpointOptions o;
+  if (ctx.clock == Clock::Lockstep) o.deadline = dds::kNoDeadline;
+  return o;
+}
+
 dds::EndpointOptions monitor_endpoint(const Context& ctx, int samples_per_step) {
   dds::EndpointOptions o;
   o.deadline = dds::kNoDeadline;

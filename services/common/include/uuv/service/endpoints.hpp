@@ -33,6 +33,14 @@ dds::EndpointOptions periodic_endpoint(const Context& ctx, dds::Role role, bool 
 /// scales its per-instance limit (a topic written several times per step, e.g. setpoints).
 dds::EndpointOptions monitor_endpoint(const Context& ctx, int samples_per_step = 1);
 
+/// Writer of uuv/thruster_status (QoS class status). Realtime: the profile's 250 ms deadline
+/// (a silent driver is noticed). Lockstep: none — wall time decides nothing there, and with
+/// it Fast DDS 2.9.1 restarted the writer's deadline timer on every status write; once
+/// (2026-12-24, e2e_lockstep_equals_design) the simulator's event thread stopped for good
+/// right after that timer's first miss: no heartbeat, no announcement, every peer dropped the
+/// simulator (lease expired) and the loop stalled. Every status reader requests none.
+dds::EndpointOptions status_endpoint(const Context& ctx);
+
 /// A periodic write that returned false. Lockstep (KEEP_ALL, see profiles.xml): the write
 /// blocked for the profile's max_blocking_time because a reader stopped taking samples - a
 /// stall, not a drop: logged and thrown (std::runtime_error -> exit 1). Realtime: logged.
