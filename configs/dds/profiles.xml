@@ -319,7 +319,8 @@
       * RELIABLE + TRANSIENT_LOCAL, KEEP_LAST 1: a monitor that joins late immediately gets
         the current status (armed? neutral?); status changes are rare enough that reliable
         costs nothing and an "armed -> neutral" edge must not be lost.
-      * Deadline 250 ms = 2.5 status periods at 10 Hz: a silent driver is noticed.
+      * Deadline 250 ms = 2.5 status periods at 10 Hz: a silent driver is noticed (realtime;
+        lockstep writers offer none: service::status_endpoint).
     -->
     <data_writer profile_name="status_writer">
       <topic>
