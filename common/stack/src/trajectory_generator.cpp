@@ -97,8 +97,7 @@ SetpointSample TrajectoryGeneratorCore::sample(Nanos t) const {
   SetpointSample s;
   s.stamp_ns = t;
   s.valid_until_ns = t + o_.valid_for_ns;
-  const bool before = prev_ && t < plan_start_ns_;
-  s.goal_id = before ? prev_->id : active_->id;
+  s.goal_id = prev_ && t < plan_start_ns_ ? prev_->id : active_->id;  // as reference(t)
   s.sp = reference(t);
   return s;
 }

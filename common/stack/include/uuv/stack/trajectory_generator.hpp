@@ -33,9 +33,8 @@ class TrajectoryGeneratorCore {
     double reference_start_m = 0.02;
     /// Such a plan starts this many periods after the state it was decided at (the old plan
     /// runs on until then), so its first setpoints reach the controller before their time
-    /// and the controller can lead the thrust step by its actuation latency
-    /// (ControllerCore::Options::actuation_latency_ns). Realtime: lead; lockstep: 0 (the
-    /// goal schedule already starts it in the future).
+    /// (no re-answer needed at a plan start). Realtime: lead; lockstep: 0 (the goal schedule
+    /// already starts it in the future).
     int reference_start_periods = 0;
   };
   TrajectoryGeneratorCore(const core::VehicleParams& v, const Options& o) : v_(v), o_(o) {}
