@@ -73,11 +73,12 @@ def run(args, domain, load, tmp):
     try:
         if load:
             spin = [subprocess.Popen([sys.executable, "-c", "while 1: pass"]) for _ in range(2)]
-        procs.append(subprocess.Popen([os.path.join(args.bin, "uuv_trajectory_generator")] + common +
+        nice = ["nice", "-n", str(args.nice_monitors)] if args.nice_monitors else []
+        procs.append(subprocess.Popen(nice + [os.path.join(args.bin, "uuv_trajectory_generator")] + common +
                                       ["--report", rep["generator"]], stdout=out, stderr=out))
         procs.append(subprocess.Popen([os.path.join(args.bin, "uuv_controller")] + common +
                                       ["--report", rep["controller"]], stdout=out, stderr=out))
-        planner = subprocess.Popen([os.path.join(args.bin, "uuv_mission_planner")] + common +
+        planner = subprocess.Popen(nice + [os.path.join(args.bin, "uuv_mission_planner")] + common +
                                    ["--mission", os.path.join(REPO, "configs/missions/demo.yaml"),
                                     "--report", rep["planner"]], stdout=out, stderr=out)
         procs.append(planner)
@@ -128,6 +129,7 @@ def run(args, domain, load, tmp):
             "write_p99_us": float(write.get("p99") or 0.0), "write_max_us": float(write.get("max") or 0.0),
             "cpu_us_per_step": cpu_us, "cpu_us_per_step_total": sum(cpu_us.values()),
             "setpoint_wait_total_ms": float(r["controller"].get("setpoint_wait_total_ms", 0.0)),
+            "setpoint_wait_max_ms": float(r["controller"].get("setpoint_wait_max_ms", 0.0)),
             "failsafe_commands": sum(v for k, v in r["controller"].get("modes", {}).items() if k.startswith("failsafe")),
             "neutral_steps": int(sim_r.get("neutral_steps", 0))}
 
@@ -150,6 +152,8 @@ def main():
     ap.add_argument("--json", help="write all results here")
     ap.add_argument("--profiles", default=os.path.join(REPO, "configs/dds/profiles.xml"),
                     help="Fast DDS XML profiles (default configs/dds/profiles.xml)")
+    ap.add_argument("--nice-monitors", type=int, default=0,
+                    help="run the generator and the planner (off the loop's critical path) at this nice value")
     ap.add_argument("--loads", default="quiet,loaded", help="which runs: quiet, loaded or both")
     ap.add_argument("--no-floor", dest="floor", action="store_false",
                     help="skip the bare ping-pong floor (uuv_dds_pingpong --lockstep)")
@@ -166,7 +170,8 @@ def main():
                       f"{x['p50_us']:.0f} us p99 {x['p99_us']:.0f} us, round trip p50 {x['rtt_p50_us']:.0f} us, "
                       f"state write p99 {x['write_p99_us']:.0f} us max {x['write_max_us']:.0f} us, cpu/step "
                       + " ".join(f"{n} {v:.0f}" for n, v in x['cpu_us_per_step'].items())
-                      + f" = {x['cpu_us_per_step_total']:.0f} us, setpoint wait total {x['setpoint_wait_total_ms']:.0f} ms, "
+                      + f" = {x['cpu_us_per_step_total']:.0f} us, setpoint wait total {x['setpoint_wait_total_ms']:.0f} ms "
+                      f"max {x['setpoint_wait_max_ms']:.1f} ms, "
                       f"floor (bare round trip) {x['floor_speed_x']:.1f}x p50 {x['floor_rtt_p50_us']:.0f} us, "
                       f"failsafe commands {x['failsafe_commands']}, "
                       f"neutral steps {x['neutral_steps']}, controller setpoint waits {x['setpoint_waits']}, "

@@ -6,8 +6,8 @@
 // A thin shell over uuv::stack::TrajectoryGeneratorCore (protocol: services/README.md, step 2):
 //  - DepthGoal (command_state: reliable + transient local, so a restarted generator gets the
 //    active goal): checked at once (a bad goal is REJECTED with the reason, the active plan
-//    continues); an acceptable one is planned at the next state, from the reference if the
-//    vehicle is within --reference-start of it (realtime: starting `lead` periods later);
+//    continues); an acceptable one is planned at the next state (lockstep state 0: at once),
+//    from the reference if within --reference-start of it (realtime: `lead` periods later);
 //  - VehicleState k: plans a pending goal, replans when |z - z_d| > --replan-threshold,
 //    reports REACHED, and publishes the setpoints for t_{k+1} .. t_{k+lead} (and t_k when a
 //    plan starts at state k); in realtime after a backlog only the newest state's setpoints
@@ -52,10 +52,8 @@ class Generator : service::ServiceBase {
         gen_(ctx.vehicle, options(ctx, a)),
         schedule_(ctx.lockstep() ? stack::from_s(a.goal_delay_s) : 0),
         state_in_(service::state_input(ctx)) {
-    state_buf_.reserve(512);
-    meta_.reserve(512);
-    sps_.reserve(64);
-    sts_.reserve(8);
+    state_buf_.reserve(512), meta_.reserve(512);  // > the reader's max_samples: no reallocation
+    sps_.reserve(64), sts_.reserve(8);
     sp_msg_ = dds::to_msg(stack::SetpointSample{}, me_);  // the key is set once
   }
 
@@ -117,7 +115,10 @@ class Generator : service::ServiceBase {
                         "the run is not reproducible (planner starved?)", g.id, stack::to_s(g.stamp_ns),
                         stack::to_s(g.stamp_ns + schedule_.delay()));
     }
-    while (auto g = schedule_.pop_immediate()) to_core(*g);
+    bool planned = false;
+    while (auto g = schedule_.pop_immediate()) to_core(*g), planned = true;
+    // Lockstep at state 0 (the loop waits for its answer): plan at it now, not at its repeat.
+    if (planned && clock_.lockstep() && latest_ && last_.step_k == 0) on_state(last_, true);
   }
 
   void to_core(const stack::Goal& g) {
@@ -146,28 +147,27 @@ class Generator : service::ServiceBase {
       const service::Input in = state_in_.check(s, meta_[i], clock_.now(), *ctx_.log);
       if (in == service::Input::kRejected) continue;
       clock_.on_state(s.stamp_ns);
-      latest_ = s.stamp_ns;
+      latest_ = s.stamp_ns, last_ = s;
       // A repeat (state 0 until answered: e.g. the controller's reader matched late) gets the
       // whole window again, t_k included, as does a state at which a deferred goal became due.
-      bool due = in == service::Input::kRepeat;
-      while (auto g = schedule_.pop_due(s.stamp_ns)) to_core(*g), due = true;
-      sps_.clear();
-      sts_.clear();
-      gen_.on_state(s, sps_, sts_, schedule_.next_due(), due);
-      if (clock_.lockstep() || &m == newest) {
-        for (const auto& x : sps_) {
-          dds::fill(sp_msg_, x);
-          if (!setpoints_.write(sp_msg_)) service::write_failed(ctx_, "uuv/depth_setpoint");
-        }
-        n_.setpoints += sps_.size();
-      } else {
-        n_.superseded += sps_.size();
-      }
-      if (!sts_.empty()) publish_statuses(sts_, &s);
+      on_state(s, in == service::Input::kRepeat, clock_.lockstep() || &m == newest);
       // Deadline misses as of the last state (the shutdown's misses do not count).
       n_.missed_offered = setpoints_.offered_deadline_missed();
       n_.missed_requested = states_->requested_deadline_missed();
     }
+  }
+
+  void on_state(const stack::StateSample& s, bool due, bool publish = true) {
+    while (auto g = schedule_.pop_due(s.stamp_ns)) to_core(*g), due = true;
+    sps_.clear();
+    sts_.clear();
+    gen_.on_state(s, sps_, sts_, schedule_.next_due(), due);
+    for (std::size_t i = 0; publish && i < sps_.size(); ++i) {
+      dds::fill(sp_msg_, sps_[i]);
+      if (!setpoints_.write(sp_msg_)) service::write_failed(ctx_, "uuv/depth_setpoint");
+    }
+    (publish ? n_.setpoints : n_.superseded) += sps_.size();
+    if (!sts_.empty()) publish_statuses(sts_, &s);
   }
 
   void publish_statuses(std::vector<stack::GoalStatusUpdate>& out, const stack::StateSample* s) {
@@ -214,6 +214,7 @@ class Generator : service::ServiceBase {
   stack::TrajectoryGeneratorCore gen_;
   stack::GoalSchedule schedule_;
   std::optional<stack::Nanos> latest_;  ///< the latest accepted state's stamp
+  stack::StateSample last_;             ///< and that state
   service::StateInput state_in_;
   std::mutex mu_;  ///< the core and everything below
   Counts n_;

@@ -194,6 +194,24 @@ TEST(Guarded, LockstepStreamSurvivesLostSamplesAndRejectsOthers) {
   EXPECT_EQ(rep.to_json()["rejected_inputs"]["uuv/vehicle_state"]["future"], 1);
 }
 
+// The lockstep simulator re-sends state 0 (a new DDS sample each time) until it is answered:
+// 200 repeats (2 s at 10 ms) are not 200 lost states, so state 1 is accepted, not stale.
+TEST(Guarded, LockstepRepeatsOfStateZeroAreNotLostSamples) {
+  auto log = std::make_shared<spdlog::logger>("t", std::make_shared<spdlog::sinks::null_sink_mt>());
+  guard::InnovationGate gate;
+  gate.enabled = false;
+  guard::TimeRules rules;
+  rules.max_age_ns = 500'000'000;
+  rules.max_future_ns = 100'000'000;
+  StateInput in("uuv/vehicle_state", guard::StateGuard(guard::Envelope{}, rules, gate), 10'000'000, false);
+  StackClock clock(Clock::Lockstep);
+  ASSERT_EQ(in.check(state_k(0), meta_of(1, 1), clock.now(), *log), Input::kAccepted);
+  clock.on_state(0);
+  for (std::int64_t w = 2; w <= 201; ++w) ASSERT_EQ(in.check(state_k(0), meta_of(1, w), clock.now(), *log), Input::kRepeat);
+  EXPECT_EQ(in.check(state_k(1), meta_of(1, 202), clock.now(), *log), Input::kAccepted);
+  EXPECT_EQ(in.rejected(), 0u);
+}
+
 // service::run: the runtime's own options (--report, --dispatch) exist only where a service
 // asks for them (kReportOption / kDispatchOption); elsewhere they are unknown (exit 2).
 TEST(Run, RuntimeOptionsOnlyWhenAsked) {

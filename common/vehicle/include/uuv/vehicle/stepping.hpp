@@ -31,7 +31,9 @@ std::optional<std::uint64_t> step_limit(double duration_s, double rate_hz);
 class LockstepWait {
  public:
   enum class Action { kWait, kRepublish, kStartupTimeout };
-  static constexpr Nanos kRepublishNs = 100'000'000;  ///< also the longest block on the reader
+  /// State 0 is re-sent every control period at 100 Hz: a reader that matched after the first
+  /// one (the planner, whose hold goal the loop waits for) gets it within 10 ms, not 100.
+  static constexpr Nanos kRepublishNs = 10'000'000;
 
   explicit LockstepWait(Nanos startup_end_ns, Nanos republish_period_ns = kRepublishNs)
       : startup_end_(startup_end_ns), republish_period_(republish_period_ns) {}

@@ -92,7 +92,12 @@ class Guarded {
   /// accepted sample, `now` therefore advances by one period per sample that writer sent
   /// since (counted by DDS: meta.writer_seq), i.e. to the time the stream has reached.
   Input check(const Sample& s, const dds::SampleMeta& meta, Nanos now_ns, spdlog::logger& log) {
-    if (have_last_ && meta.writer == last_writer_ && same_sample(s, last_)) return Input::kRepeat;
+    if (have_last_ && meta.writer == last_writer_ && same_sample(s, last_)) {
+      // A re-sent sample (lockstep state 0 until answered) is one the writer sent, not a lost
+      // one: the next new sample must not look a period later per repeat (stale after 50).
+      last_writer_seq_ = std::max(last_writer_seq_, meta.writer_seq);
+      return Input::kRepeat;
+    }
     if (step_ > 0 && have_last_ && meta.writer == last_writer_ && meta.writer_seq > last_writer_seq_)
       now_ns = std::max(now_ns, last_.stamp_ns + (meta.writer_seq - last_writer_seq_) * step_);
     if (realtime_) now_ns = realtime_guard_now(meta, now_ns);
