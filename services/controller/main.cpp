@@ -11,15 +11,13 @@
 //    --dispatch listener (default) in the state reader's DDS listener, loop: main thread;
 //  - lockstep: answers EVERY state in order with the setpoint for exactly its time
 //    (stack::AnswerQueue: a state waits until the listener that delivers its setpoint
-//    answers it); a republished state is answered once. Nothing decides on the wall clock:
+//    answers it); a republished state 0 is answered once. Nothing decides on the wall clock:
 //    the stall detector only warns every --stall-warn and exits 1 after --stall-timeout;
 //  - FAILSAFE_NO_STATE (0 N) when no state came for one deadline, once per deadline
 //    (stack::StateTimeout): realtime on the monotonic clock, lockstep on the stack clock
 //    (only a gap in the state stamps fires it).
 // Each listener takes only from its own reader (Fast DDS 2.9 holds that reader's lock); one
 // mutex serialises the core; the per-state path allocates nothing.
-// Report: service::Report + states, answered, skipped, reanswers, commands, modes, setpoint_waits,
-// setpoint_wait_max_ms, setpoint_wait_total_ms, stall_warnings, deadline_missed_*.
 #include <algorithm>
 #include <array>
 #include <mutex>
@@ -63,10 +61,7 @@ class Controller : service::ServiceBase {
     cmd_msg_ = dds::to_msg(stack::ThrustSample{}, me_);  // the key (vehicle id) is set once
   }
 
-  ~Controller() {
-    states_.reset();  // detach the listeners before the members they use go
-    setpoints_.reset();
-  }
+  ~Controller() { states_.reset(), setpoints_.reset(); }  // detach the listeners before the members they use
 
   int run() {
     ctx_.log->info("{} clock, {:g} Hz, deadline {:.1f} ms, states answered in the {}",
@@ -128,16 +123,20 @@ class Controller : service::ServiceBase {
       if (state_buf_[i].vehicle_id() != me_) continue;
       ++states_n_;
       const stack::StateSample s = dds::from_msg(state_buf_[i]);
-      // Rejected: dropped before the core, refreshes no watchdog. Repeat: the lockstep
-      // simulator republishes state 0 until it is answered; answered once.
-      if (state_in_.check(s, meta_[i], clock_.now(), *ctx_.log) != service::Input::kAccepted) continue;
-      clock_.on_state(s.stamp_ns);
-      if (clock_.lockstep()) {
-        queue_.push(s);
-      } else {
-        if (newest) ++skipped_;
-        newest = s;
+      // Rejected: dropped before the core, refreshes no watchdog. Repeat: the simulator re-sends
+      // state 0 until its answer arrives: answered once, the answer re-sent (its reader may have
+      // matched after the first, which is then lost: the loop would wait at state 0 forever).
+      const service::Input in = state_in_.check(s, meta_[i], clock_.now(), *ctx_.log);
+      if (in == service::Input::kRepeat && clock_.lockstep() && s.step_k == 0 && answered_ == 1) {
+        if (!commands_.write(cmd_msg_)) service::write_failed(ctx_, "uuv/thrust_command");
+        ++resent_;
       }
+      if (in != service::Input::kAccepted) continue;
+      clock_.on_state(s.stamp_ns);
+      if (!clock_.lockstep()) {
+        skipped_ += newest.has_value();
+        newest = s;
+      } else queue_.push(s);
     }
     if (newest) answer(*newest);
     drain();
@@ -192,6 +191,7 @@ class Controller : service::ServiceBase {
     rep["answered"] = answered_;
     rep["skipped"] = skipped_;
     rep["reanswers"] = reanswers_;
+    rep["state0_resent"] = resent_;  // lockstep: the answer to state 0 sent again
     rep["commands"] = commands_n_;
     auto& modes = rep["modes"] = nlohmann::json::object();
     for (const auto m : kModes) modes[stack::to_string(m)] = modes_[static_cast<std::size_t>(m)];
@@ -224,7 +224,7 @@ class Controller : service::ServiceBase {
   msg::ThrustCommand cmd_msg_;
   std::optional<stack::ControlMode> last_mode_;
   std::uint64_t seq_ = 0, states_n_ = 0, answered_ = 0, skipped_ = 0, commands_n_ = 0, reanswers_ = 0;
-  std::uint64_t missed_offered_ = 0, missed_requested_ = 0;
+  std::uint64_t missed_offered_ = 0, missed_requested_ = 0, resent_ = 0;
   std::array<std::uint64_t, std::size(kModes)> modes_{};
   // Declared last: destroyed (listeners detached) before everything they use.
   std::optional<dds::Subscriber<msg::DepthSetpoint>> setpoints_;
