@@ -52,7 +52,8 @@ class Simulator {
         stall_(1'000'000'000, stack::from_s(o.step_timeout_s)),
         report_(ctx),
         limit_(vehicle::step_limit(o.duration_s, ctx.rate_hz)),
-        wait_(mono_ns() + stack::from_s(o.startup_timeout_s)) {
+        wait_(mono_ns() + stack::from_s(o.startup_timeout_s), vehicle::LockstepWait::kRepublishNs,
+              vehicle::LockstepWait::kFastRepublishNs, vehicle::LockstepWait::kFastRepublishes) {
     apply_sensor(ctx, o, veh_);
   }
 

@@ -45,6 +45,23 @@ TEST(LockstepWait, StateZeroIsRepublishedUntilTheStartupDeadline) {
   EXPECT_EQ(w.wait_ns(300 * kMs), 0);
 }
 
+// The first re-sends come fast (a reader that matched just after state 0 waits 10 ms, not
+// 100), then at the normal period: a late reader meets few samples it must be positioned past.
+TEST(LockstepWait, TheFirstRepublishesOfStateZeroComeFastThenSlow) {
+  LockstepWait w(10'000 * kMs, 100 * kMs, 10 * kMs, 3);
+  w.begin(0, 0);
+  EXPECT_EQ(w.poll(5 * kMs), LockstepWait::Action::kWait);
+  for (Nanos t : {10 * kMs, 20 * kMs, 30 * kMs}) EXPECT_EQ(w.poll(t), LockstepWait::Action::kRepublish) << t;
+  EXPECT_EQ(w.poll(40 * kMs), LockstepWait::Action::kWait);  // then every 100 ms
+  EXPECT_EQ(w.poll(129 * kMs), LockstepWait::Action::kWait);
+  EXPECT_EQ(w.poll(130 * kMs), LockstepWait::Action::kRepublish);
+  EXPECT_EQ(w.poll(200 * kMs), LockstepWait::Action::kWait);
+  EXPECT_EQ(w.poll(230 * kMs), LockstepWait::Action::kRepublish);
+  w.answered();
+  w.begin(1, 240 * kMs);  // later steps: never re-sent
+  EXPECT_EQ(w.poll(1000 * kMs), LockstepWait::Action::kWait);
+}
+
 TEST(LockstepWait, LaterStepsHaveNoBoundOfTheirOwn) {
   // The stall detector of the caller is the only wall-clock bound after state 0.
   LockstepWait w(250 * kMs, 100 * kMs);

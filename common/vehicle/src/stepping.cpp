@@ -13,14 +13,14 @@ std::optional<std::uint64_t> step_limit(double duration_s, double rate_hz) {
 void LockstepWait::begin(std::uint64_t k, Nanos now_ns) {
   k_ = k;
   answered_ = false;
-  next_republish_ = now_ns + republish_period_;
+  next_republish_ = now_ns + (k == 0 && fast_left_ > 0 ? fast_period_ : republish_period_);
 }
 
 LockstepWait::Action LockstepWait::poll(Nanos now_ns) {
   if (answered_ || k_ != 0) return Action::kWait;
   if (now_ns >= startup_end_) return Action::kStartupTimeout;
   if (now_ns < next_republish_) return Action::kWait;
-  next_republish_ = now_ns + republish_period_;
+  next_republish_ = now_ns + (--fast_left_ > 0 ? fast_period_ : republish_period_);
   return Action::kRepublish;
 }
 

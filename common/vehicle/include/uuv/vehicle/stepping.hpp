@@ -31,12 +31,20 @@ std::optional<std::uint64_t> step_limit(double duration_s, double rate_hz);
 class LockstepWait {
  public:
   enum class Action { kWait, kRepublish, kStartupTimeout };
-  /// State 0 is re-sent every control period at 100 Hz: a reader that matched after the first
-  /// one (the planner, whose hold goal the loop waits for) gets it within 10 ms, not 100.
-  static constexpr Nanos kRepublishNs = 10'000'000;
+  static constexpr Nanos kRepublishNs = 100'000'000;  ///< also the longest block on the reader
+  /// The first kFastRepublishes re-sends come every kFastRepublishNs: a reader that matched just
+  /// after state 0 (the planner, whose hold goal the loop waits for) gets it within 10 ms, not
+  /// 100. Not all fast (tried 10 ms throughout, session 8): every re-send is one more sample of
+  /// a VOLATILE writer that a reader matching late must be positioned past (Fast DDS 2.9 GAP
+  /// handling; such a run once crawled with three readers burning CPU in processGapMsg).
+  static constexpr Nanos kFastRepublishNs = 10'000'000;
+  static constexpr int kFastRepublishes = 10;
 
-  explicit LockstepWait(Nanos startup_end_ns, Nanos republish_period_ns = kRepublishNs)
-      : startup_end_(startup_end_ns), republish_period_(republish_period_ns) {}
+  /// fast_count re-sends every fast_period_ns first, then every republish_period_ns.
+  explicit LockstepWait(Nanos startup_end_ns, Nanos republish_period_ns = kRepublishNs,
+                        Nanos fast_period_ns = 0, int fast_count = 0)
+      : startup_end_(startup_end_ns), republish_period_(republish_period_ns),
+        fast_period_(fast_period_ns), fast_left_(fast_count) {}
 
   /// The wait for the answer to state k starts at now_ns (state k was just published).
   void begin(std::uint64_t k, Nanos now_ns);
@@ -55,7 +63,8 @@ class LockstepWait {
   Nanos startup_end() const { return startup_end_; }
 
  private:
-  Nanos startup_end_, republish_period_;
+  Nanos startup_end_, republish_period_, fast_period_;
+  int fast_left_;
   Nanos next_republish_ = 0;
   std::uint64_t k_ = 0;
   bool answered_ = false;
