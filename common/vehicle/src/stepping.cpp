@@ -26,7 +26,8 @@ LockstepWait::Action LockstepWait::poll(Nanos now_ns) {
 
 Nanos LockstepWait::wait_ns(Nanos now_ns) const {
   if (k_ != 0) return republish_period_;
-  return std::max<Nanos>(0, std::min(republish_period_, startup_end_ - now_ns));
+  const Nanos period = fast_left_ > 0 ? fast_period_ : republish_period_;  // as poll() schedules
+  return std::max<Nanos>(0, std::min(period, startup_end_ - now_ns));
 }
 
 std::uint64_t SensorGrid::reached(std::uint64_t k, Nanos elapsed_ns) {

@@ -57,8 +57,9 @@ class LockstepWait {
   bool done() const { return answered_; }
   /// What to do at now_ns while unanswered (kRepublish reschedules the next one).
   Action poll(Nanos now_ns);
-  /// How long to block on the command reader at now_ns: the republish period, for state 0
-  /// at most until the start-up deadline (never negative).
+  /// How long to block on the command reader at now_ns: the republish period (the fast one
+  /// while fast re-sends are left), for state 0 at most until the start-up deadline (never
+  /// negative).
   Nanos wait_ns(Nanos now_ns) const;
   Nanos startup_end() const { return startup_end_; }
 
