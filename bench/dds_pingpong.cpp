@@ -100,6 +100,7 @@ int main(int argc, char** argv) {
       }
     });
     ready.store(true, std::memory_order_release);
+    in->listen();
     while (!uuv::dds::shutdown_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
     ready.store(false, std::memory_order_release);
     in.reset();  // detach the listener before what it uses goes

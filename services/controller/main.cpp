@@ -14,8 +14,7 @@
 //    answers it); a republished state 0 is answered once. Nothing decides on the wall clock:
 //    the stall detector only warns every --stall-warn and exits 1 after --stall-timeout;
 //  - FAILSAFE_NO_STATE (0 N) when no state came for one deadline, once per deadline
-//    (stack::StateTimeout): realtime on the monotonic clock, lockstep on the stack clock
-//    (only a gap in the state stamps fires it).
+//    (stack::StateTimeout; realtime: monotonic clock, lockstep: a gap in the state stamps).
 // Each listener takes only from its own reader (Fast DDS 2.9 holds that reader's lock); one
 // mutex serialises the core; the per-state path allocates nothing.
 #include <algorithm>
@@ -70,6 +69,7 @@ class Controller : service::ServiceBase {
     const auto ro = service::periodic_endpoint(ctx_, dds::Role::kReader);
     setpoints_.emplace(part_, ro, service::on_data(dispatch_, wake_, [this] { on_setpoints(); }));
     states_.emplace(part_, ro, service::on_data(dispatch_, wake_, [this] { on_states(); }));
+    setpoints_->listen(), states_->listen();  // the handlers use setpoints_ / states_: both are built
     int rc = 0;
     while (!service::stop_requested() && rc == 0) {
       const bool woken = wake_.wait(std::chrono::nanoseconds(sleep_ns()));

@@ -76,6 +76,7 @@ int run_planner(service::Context& ctx, const Args& a) {
   // Woken by every state. Monitoring readers (no deadline: they drive no failsafe); in lockstep
   // KEEP_ALL, so a planner that lags back-pressures the loop instead of losing samples.
   dds::Subscriber<msg::VehicleState> state_in(part, service::monitor_endpoint(ctx), [&wake] { wake.notify(); });
+  state_in.listen();
   dds::Subscriber<msg::DepthSetpoint> sp_in(part, service::monitor_endpoint(ctx, 21));  // <= lead + 1 per step
   dds::Subscriber<msg::ThrustCommand> cmd_in(part, service::monitor_endpoint(ctx));
   ctx.log->info("mission '{}' ({}): {} legs, goal ids {}..{}, {} clock", spec.name, spec.file, spec.legs.size(),

@@ -63,6 +63,7 @@ class Simulator {
       return 2;
     }
     log_start(ctx_, o_, limit_);
+    cmd_sub_.listen();  // on_commands (lockstep) uses members built after cmd_sub_
     while ((state_pub_.matched() < o_.min_state_readers || (lockstep_ && cmd_sub_.matched() < 1)) &&
            !dds::shutdown_requested() && mono_ns() < wait_.startup_end())
       std::this_thread::sleep_for(5ms);

@@ -16,9 +16,8 @@
 //    of t + --goal-delay (stack::GoalSchedule), so every run is the same whatever the wall
 //    clock did; a goal arriving later than that is counted (late_goals) and logged;
 //  - GoalStatus is stamped on the stack clock (realtime wall clock, lockstep state time);
-//  - every state passes guard::StateGuard first: a rejected one is dropped (counted by
-//    reason in rejected_inputs, logged rate limited), so one bad state never replans or
-//    rejects the active goal.
+//  - every state passes guard::StateGuard first: a rejected one is dropped (rejected_inputs
+//    by reason, logged rate limited), so one bad state never replans or rejects the goal.
 // --dispatch listener (default): goals and states are handled in their readers' DDS
 // listeners (each takes only from its own reader; one mutex serialises the core); loop: in
 // the main thread. The report (--report): service::Report + states, setpoints, goals,
@@ -70,6 +69,7 @@ class Generator : service::ServiceBase {
                    service::on_data(dispatch_, wake_, [this] { on_goals(); }));
     states_.emplace(part_, service::periodic_endpoint(ctx_, dds::Role::kReader),
                     service::on_data(dispatch_, wake_, [this] { on_states(); }));
+    goals_->listen(), states_->listen();  // the handlers use goals_ / states_: both are built
     while (!service::stop_requested()) {
       if (wake_.wait(std::chrono::milliseconds(50))) on_goals(), on_states();  // loop dispatch
     }

@@ -110,6 +110,7 @@ TEST(DdsLoopback, DataCallbackRunsOnArrival) {
   Participant p(options_for(76));
   std::atomic<int> calls{0};
   Subscriber<msg::ThrustCommand> reader(p, {}, [&] { calls.fetch_add(1); });
+  reader.listen();
   Publisher<msg::ThrustCommand> writer(p);
   ASSERT_TRUE(writer.wait_for_matched(1, kMatchTimeout));
   stack::ThrustSample t;
@@ -132,6 +133,34 @@ TEST(DdsLoopback, DataCallbackRunsOnArrival) {
 // GIVEN two writers of one topic and vehicle id (the injection case of issue 11) WHEN a
 // reader takes with metadata THEN every sample names its writer's GUID (16 bytes, as the
 // writer's own GUID) and that writer's increasing RTPS sequence number.
+// A sample can arrive while create_datareader runs, before the object holding the
+// subscriber is complete (the generator's states_.emplace(...) crashed that way in an e2e
+// run): the callback waits for listen(), which then runs it once for what came before.
+TEST(DdsLoopback, DataCallbackWaitsForListenThenRunsOnceForWhatCameBefore) {
+  Participant p(options_for(69));
+  Publisher<msg::ThrustCommand> writer(p);
+  std::atomic<int> calls{0};
+  Subscriber<msg::ThrustCommand> reader(p, {}, [&] { calls.fetch_add(1); });
+  ASSERT_TRUE(writer.wait_for_matched(1, kMatchTimeout));
+  stack::ThrustSample t;
+  t.heave_force_n = 3.0;
+  t.state_seq = 5;
+  ASSERT_TRUE(writer.write(to_msg(t, "uuv-a")));
+  // The sample is in the reader, and the callback has not run.
+  ASSERT_TRUE(eventually([&] { return reader.native()->get_unread_count() > 0; }, 5s));
+  std::this_thread::sleep_for(100ms);  // a callback that would run has had time to (no timing assert)
+  EXPECT_EQ(calls.load(), 0);
+  reader.listen();
+  EXPECT_EQ(calls.load(), 1);  // at once, in this thread, for the sample that came before
+  const auto got = reader.take_latest();
+  ASSERT_TRUE(got.has_value());
+  EXPECT_EQ(from_msg(*got).state_seq, 5u);
+  // From now on every arrival runs it.
+  t.state_seq = 6;
+  ASSERT_TRUE(writer.write(to_msg(t, "uuv-a")));
+  EXPECT_TRUE(eventually([&] { return calls.load() >= 2; }, 5s));
+}
+
 TEST(DdsLoopback, TakeAllWithMetaNamesTheWriterOfEverySample) {
   Participant pa(options_for(100)), pb(options_for(100));
   Publisher<msg::VehicleState> wa(pa), wb(pb);

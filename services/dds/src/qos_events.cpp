@@ -192,8 +192,8 @@ void WriterListener::on_liveliness_lost(fdds::DataWriter*, const fdds::Livelines
 }
 
 void ReaderListener::on_data_available(fdds::DataReader*) {
-  if (!on_data_) {
-    return;
+  if (!on_data_ || !started_.load(std::memory_order_acquire)) {
+    return;  // not started (Subscriber::listen): the samples wait in the reader
   }
   try {
     on_data_();

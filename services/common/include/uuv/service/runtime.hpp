@@ -9,6 +9,7 @@
 //       service::Wakeup wake;
 //       dds::Subscriber<msg::VehicleState> states(part, service::periodic_endpoint(ctx, dds::Role::kReader),
 //                                                 [&] { wake.notify(); });
+//       states.listen();  // the callback runs from here on (Subscriber::listen)
 //       service::StackClock clock(ctx.clock);
 //       service::Report rep(ctx);
 //       std::vector<msg::VehicleState> buf; std::vector<dds::SampleMeta> meta;

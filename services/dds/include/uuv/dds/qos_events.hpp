@@ -122,10 +122,14 @@ class ReaderListener final : public eprosima::fastdds::dds::DataReaderListener {
                       const eprosima::fastdds::dds::SampleLostStatus& s) override;
 
   bool has_data_callback() const { return static_cast<bool>(on_data_); }
+  /// From now on on_data_available runs the data callback (before: it does nothing; the
+  /// samples stay in the reader). Any thread.
+  void start() { started_.store(true, std::memory_order_release); }
 
  private:
   EventSink& sink_;
   std::function<void()> on_data_;
+  std::atomic<bool> started_{false};
 };
 
 }  // namespace detail

@@ -44,7 +44,10 @@ struct SampleMeta {
 /// Receives uuv::msg types from their topic with the XML profile of their QoS class.
 /// take_*() and wait() are meant for ONE consumer thread; interrupt() and counters() may be
 /// called from any thread. The optional data callback runs on a Fast DDS thread (same rules
-/// as the QoS event callback: short, non-blocking; typically it just wakes the consumer).
+/// as the QoS event callback: short, non-blocking; typically it just wakes the consumer),
+/// and only after listen(): a sample can arrive while create_datareader is still running, and
+/// a callback that reached the subscriber through its holder (an std::optional being
+/// emplaced) would use an object not yet built (reader_ still null).
 template <class T>
 class Subscriber {
  public:
@@ -108,6 +111,16 @@ class Subscriber {
 
   Subscriber(const Subscriber&) = delete;
   Subscriber& operator=(const Subscriber&) = delete;
+
+  /// Starts the data callback given to the constructor (before, it does not run; the samples
+  /// wait in the reader) and runs it once now, in the calling thread, for the samples that
+  /// came before. Call it when the object the callback uses is complete. Idempotent; without
+  /// a callback it does nothing.
+  void listen() {
+    if (!listener_->has_data_callback()) return;
+    listener_->start();
+    listener_->on_data_available(reader_);
+  }
 
   /// Takes every available sample and returns the most recently received valid one
   /// (across all instances/vehicles), or nullopt if there was none.
