@@ -111,7 +111,15 @@ class Stack:
             time.sleep(0.05)
         raise Failure(f"'{text}' not seen in {name}'s output within {timeout} s\n{self.tail(name)}")
 
+    CRASH_SIGNALS = (signal.SIGSEGV, signal.SIGABRT, signal.SIGBUS, signal.SIGFPE, signal.SIGILL)
+
     def stop_all(self):
+        """Stops every process still running. A process that crashed, before or at its stop
+        (a crash signal; the tests' own kills use SIGKILL / SIGTERM / SIGINT), fails the test,
+        or, when the test already fails, is printed beside its failure (a crashed service
+        otherwise shows only as its peers' lease expiring)."""
+        crashed = [(name, -p.returncode) for name, p in self.procs.items()
+                   if p.poll() is not None and -p.returncode in self.CRASH_SIGNALS]
         for name, p in self.procs.items():
             if p.poll() is None:
                 try:
@@ -125,6 +133,14 @@ class Stack:
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
                 p.wait()
+        crashed += [(name, -p.returncode) for name, p in self.procs.items()
+                    if -p.returncode in self.CRASH_SIGNALS and name not in dict(crashed)]  # at its stop
+        if crashed:
+            what = "\n".join(f"{name} died by {signal.Signals(sig).name} during the test\n{self.tail(name)}"
+                             for name, sig in crashed)
+            if sys.exc_info()[0] is None:
+                raise Failure(what)
+            print("  also:", what)
 
 
 class Recording:
