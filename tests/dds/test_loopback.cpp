@@ -130,9 +130,6 @@ TEST(DdsLoopback, DataCallbackRunsOnArrival) {
   EXPECT_EQ(vehicle_of(*got), "uuv-a");
 }
 
-// GIVEN two writers of one topic and vehicle id (the injection case of issue 11) WHEN a
-// reader takes with metadata THEN every sample names its writer's GUID (16 bytes, as the
-// writer's own GUID) and that writer's increasing RTPS sequence number.
 // A sample can arrive while create_datareader runs, before the object holding the
 // subscriber is complete (the generator's states_.emplace(...) crashed that way in an e2e
 // run): the callback waits for listen(), which then runs it once for what came before.
@@ -161,6 +158,9 @@ TEST(DdsLoopback, DataCallbackWaitsForListenThenRunsOnceForWhatCameBefore) {
   EXPECT_TRUE(eventually([&] { return calls.load() >= 2; }, 5s));
 }
 
+// GIVEN two writers of one topic and vehicle id (the injection case of issue 11) WHEN a
+// reader takes with metadata THEN every sample names its writer's GUID (16 bytes, as the
+// writer's own GUID) and that writer's increasing RTPS sequence number.
 TEST(DdsLoopback, TakeAllWithMetaNamesTheWriterOfEverySample) {
   Participant pa(options_for(100)), pb(options_for(100));
   Publisher<msg::VehicleState> wa(pa), wb(pb);

@@ -118,8 +118,6 @@ class Stack:
         (a crash signal; the tests' own kills use SIGKILL / SIGTERM / SIGINT), fails the test,
         or, when the test already fails, is printed beside its failure (a crashed service
         otherwise shows only as its peers' lease expiring)."""
-        crashed = [(name, -p.returncode) for name, p in self.procs.items()
-                   if p.poll() is not None and -p.returncode in self.CRASH_SIGNALS]
         for name, p in self.procs.items():
             if p.poll() is None:
                 try:
@@ -133,8 +131,8 @@ class Stack:
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
                 p.wait()
-        crashed += [(name, -p.returncode) for name, p in self.procs.items()
-                    if -p.returncode in self.CRASH_SIGNALS and name not in dict(crashed)]  # at its stop
+        # A crash before the stop leaves the same exit status as one at it: one look after.
+        crashed = [(name, -p.returncode) for name, p in self.procs.items() if -p.returncode in self.CRASH_SIGNALS]
         if crashed:
             what = "\n".join(f"{name} died by {signal.Signals(sig).name} during the test\n{self.tail(name)}"
                              for name, sig in crashed)
