@@ -1,6 +1,6 @@
 # uuv::stack — the services' logic without DDS (goal handling, publish-ahead setpoints,
 # controller failsafes, mission sequencing, the wait for armed thrusters).
-add_library(uuv_stack src/types.cpp src/goal.cpp src/trajectory_generator.cpp src/controller_core.cpp
+add_library(uuv_stack src/types.cpp src/goal.cpp src/trajectory_generator.cpp src/controller_core.cpp src/plan.cpp
                       src/mission_sequencer.cpp)
 add_library(uuv::stack ALIAS uuv_stack)
 target_include_directories(uuv_stack PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -384,5 +384,88 @@
       </qos>
     </data_reader>
 
+    <!--
+      QoS class "plan": depth_plan, the generator's whole plan, published once per decision
+      (and, in lockstep, again every few steps with an advanced watermark).
+      * RELIABLE + TRANSIENT_LOCAL, KEEP_LAST 1 per vehicle: a controller that (re)starts,
+        or a standby, has the active plan at once; a newer decision supersedes the older
+        one (each sample carries the plan it continues from).
+      * No deadline: a plan is not periodic. A dead generator is noticed by liveliness:
+        AUTOMATIC, lease 1 s (the writer's participant asserts it every 0.5 s); the
+        controller then finishes the active plan and holds its end depth.
+      * Heartbeat 20 ms and an immediate NACK answer: a lost plan fragment is repaired within
+        one or two control periods.
+    -->
+    <data_writer profile_name="plan_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>32</max_samples>
+          <max_instances>32</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration>
+            <sec>1</sec>
+            <nanosec>0</nanosec>
+          </lease_duration>
+          <announcement_period>
+            <sec>0</sec>
+            <nanosec>500000000</nanosec>
+          </announcement_period>
+        </liveliness>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>20000000</nanosec>
+        </heartbeatPeriod>
+        <nackResponseDelay>
+          <sec>0</sec>
+          <nanosec>0</nanosec>
+        </nackResponseDelay>
+      </times>
+    </data_writer>
+
+    <data_reader profile_name="plan_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1</depth>
+        </historyQos>
+        <resourceLimitsQos>
+          <max_samples>32</max_samples>
+          <max_instances>32</max_instances>
+          <max_samples_per_instance>1</max_samples_per_instance>
+        </resourceLimitsQos>
+      </topic>
+      <qos>
+        <durability>
+          <kind>TRANSIENT_LOCAL</kind>
+        </durability>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+      </qos>
+      <times>
+        <heartbeatResponseDelay>
+          <sec>0</sec>
+          <nanosec>0</nanosec>
+        </heartbeatResponseDelay>
+      </times>
+    </data_reader>
+
   </profiles>
 </dds>

@@ -29,6 +29,7 @@ validity_days: 365
 topics:
   uuv/thrust_command:  {access_control: true}
   uuv/vehicle_state:   {access_control: true}
+  uuv/depth_plan:      {access_control: true}
   uuv/depth_setpoint:  {access_control: true}
   uuv/depth_goal:      {access_control: true}
   uuv/goal_status:     {access_control: true}
@@ -40,16 +41,17 @@ services:
     subscribe: [uuv/goal_status, uuv/thruster_status, uuv/vehicle_state, uuv/depth_setpoint,
                 uuv/thrust_command]
   trajectory_generator:
-    publish: [uuv/depth_setpoint, uuv/goal_status]
+    publish: [uuv/depth_plan, uuv/goal_status]
     subscribe: [uuv/depth_goal, uuv/vehicle_state]
   # Only the controllers move the thrusters (the standby: a second, weaker writer, see
   # configs/launch/sim_standby.yaml).
+  # (uuv/depth_setpoint: the reference each command tracked, an observation).
   controller:
-    publish: [uuv/thrust_command]
-    subscribe: [uuv/depth_setpoint, uuv/vehicle_state]
+    publish: [uuv/thrust_command, uuv/depth_setpoint]
+    subscribe: [uuv/depth_plan, uuv/vehicle_state]
   controller_standby:
-    publish: [uuv/thrust_command]
-    subscribe: [uuv/depth_setpoint, uuv/vehicle_state]
+    publish: [uuv/thrust_command, uuv/depth_setpoint]
+    subscribe: [uuv/depth_plan, uuv/vehicle_state]
   # Only the vehicle (simulator, or driver + depth sensor) says where the vehicle is.
   plant_simulator:
     publish: [uuv/vehicle_state, uuv/thruster_status]
@@ -63,8 +65,8 @@ services:
   # The recorder only listens.
   recorder:
     publish: []
-    subscribe: [uuv/thrust_command, uuv/vehicle_state, uuv/depth_setpoint, uuv/depth_goal,
-                uuv/goal_status, uuv/thruster_status]
+    subscribe: [uuv/thrust_command, uuv/vehicle_state, uuv/depth_plan, uuv/depth_setpoint,
+                uuv/depth_goal, uuv/goal_status, uuv/thruster_status]
   # uuv_goal (an operator's goal from the command line).
   goal:
     publish: [uuv/depth_goal]

@@ -103,6 +103,7 @@ bool with_topic(std::string_view topic, F&& f) {
   using namespace uuv::msg;
   if (topic == dds::TopicTraits<DepthGoal>::kName) return f(Tag<DepthGoal>{}), true;
   if (topic == dds::TopicTraits<GoalStatus>::kName) return f(Tag<GoalStatus>{}), true;
+  if (topic == dds::TopicTraits<DepthPlan>::kName) return f(Tag<DepthPlan>{}), true;
   if (topic == dds::TopicTraits<DepthSetpoint>::kName) return f(Tag<DepthSetpoint>{}), true;
   if (topic == dds::TopicTraits<VehicleState>::kName) return f(Tag<VehicleState>{}), true;
   if (topic == dds::TopicTraits<ThrustCommand>::kName) return f(Tag<ThrustCommand>{}), true;

@@ -4,26 +4,24 @@
 // with the recorded QoS class (channel metadata qos_class; periodic topics recorded in
 // lockstep keep periodic_lockstep), at the recorded log_time spacing divided by --rate.
 //
-// --lockstep: deterministic replay into a controller started alone (--clock lockstep), so
-// that it recomputes the recorded commands exactly. The lockstep controller computes one
-// command per state it receives, with the setpoint it has buffered for exactly that state's
-// time (the highest setpoint seq; else the newest still-valid older one, after waiting for
-// the exact one up to its --step-timeout); its law has no other state. Every recorded
-// ThrustCommand names its inputs (state_seq, setpoint_seq), so the replay is driven by the
-// recorded commands in the order the controller published them (source time stamp, then
-// seq) — never by the order in which the recorder happened to receive the topics:
-//   for each recorded command answering state s with setpoint q:
-//     1. write every recorded setpoint with seq <= q not written yet (in seq order): what
-//        the recorded controller had received when it computed the command (published
-//        ahead of the state, as the generator does), and nothing newer;
-//     2. wait until the controller has acknowledged them (reliable): they are in its
-//        reader before the state, as they were then;
+// --lockstep: deterministic replay of a lockstep recording into a controller started alone
+// (--clock lockstep), so that it recomputes the recorded commands exactly. The lockstep
+// controller answers a state once the generator's watermark (DepthPlan.final_through_ns) has
+// reached the state's stamp, with the plan decision that is the reference at that stamp; its
+// law has no other state. Every recorded ThrustCommand names the state it answers
+// (state_seq), so the replay is driven by the recorded commands in the order the controller
+// published them (source time stamp, then seq) — never by the order in which the recorder
+// happened to receive the topics:
+//   for each recorded command answering state s (stamp t):
+//     1. write, in seq order, every recorded plan sample not written yet up to the first one
+//        whose watermark reaches t: the decisions that can apply to t (a later sample's new
+//        plan starts after that watermark, so it cannot);
+//     2. wait until the controller has acknowledged them (reliable);
 //     3. write state s (once per recorded answer: the simulator republishes state 0 until
 //        its first answer, and every copy the controller answered was answered again);
 //     4. wait for the controller's command answering s, bounded by --step-timeout.
-// Commands answering no state (state_seq 0: FAILSAFE_NO_STATE, made by a wall-clock
-// timer) are not replayed. Without recorded commands the player falls back to: each state
-// (seq order) after the setpoints (seq order) up to its time, one answer awaited per state.
+// Commands answering no state (state_seq 0: FAILSAFE_NO_STATE) are not replayed. A realtime
+// recording carries no watermark (0): it cannot be replayed in lockstep (an error).
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
@@ -304,17 +302,28 @@ const char* mode_name(msg::ControllerMode m) {
 
 /// A recorded ThrustCommand that answered a state: what the replay reproduces.
 struct Answer {
-  std::uint64_t publish_time = 0, seq = 0, state_seq = 0, setpoint_seq = 0;
+  std::uint64_t publish_time = 0;
+  std::uint64_t seq = 0;
+  std::uint64_t state_seq = 0;
+  std::int64_t state_stamp_ns = 0;
+};
+
+/// A recorded plan sample: its watermark decides when it must be in the controller.
+struct RecordedPlan {
+  const mcap::Message* message = nullptr;
+  std::int64_t final_through_ns = 0;
 };
 
 int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   const std::string st_topic(dds::TopicTraits<msg::VehicleState>::kName);
-  const std::string sp_topic(dds::TopicTraits<msg::DepthSetpoint>::kName);
+  const std::string plan_topic(dds::TopicTraits<msg::DepthPlan>::kName);
   const std::string cmd_topic(dds::TopicTraits<msg::ThrustCommand>::kName);
-  std::set<std::uint16_t> st_ch, sp_ch, cmd_ch;
+  std::set<std::uint16_t> st_ch;
+  std::set<std::uint16_t> plan_ch;
+  std::set<std::uint16_t> cmd_ch;
   for (const auto& [id, ch] : r.channels()) {
     if (ch.topic == st_topic) st_ch.insert(id);
-    if (ch.topic == sp_topic) sp_ch.insert(id);
+    if (ch.topic == plan_topic) plan_ch.insert(id);
     if (ch.topic == cmd_topic) cmd_ch.insert(id);
   }
   if (st_ch.empty()) {
@@ -331,10 +340,10 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
 
   // The vehicle: --vehicle-id, else the only one whose states were recorded.
   Decoder<msg::VehicleState> st_dec;
-  Decoder<msg::DepthSetpoint> sp_dec;
+  Decoder<msg::DepthPlan> plan_dec;
   Decoder<msg::ThrustCommand> cmd_dec;
   msg::VehicleState st;
-  msg::DepthSetpoint sp;
+  msg::DepthPlan plan;
   msg::ThrustCommand cmd;
   std::string vehicle = c.vehicle_id;
   if (vehicle.empty()) {
@@ -348,30 +357,33 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
     if (!ids.empty()) vehicle = *ids.begin();
   }
 
-  // States by seq (one copy: the simulator's copies of a state are identical), setpoints by
-  // seq, the recorded answers in the order the controller published them.
-  std::map<std::uint64_t, const mcap::Message*> states_by_seq, setpoints_by_seq;
+  // States by seq (one copy: the simulator's copies of a state are identical), plans by seq
+  // (transient local: the recorder may hold a sample twice), the recorded answers in the
+  // order the controller published them.
+  std::map<std::uint64_t, const mcap::Message*> states_by_seq;
+  std::map<std::uint64_t, RecordedPlan> plans_by_seq;
   std::vector<Answer> answers;
   std::uint64_t undecodable = 0;
   for (const auto& m : msgs) {
-    if (m.log_time < start) continue;
     if (st_ch.count(m.channel_id)) {
+      if (m.log_time < start) continue;
       if (!st_dec.decode(m.data.data(), m.data.size(), st)) {
         ++undecodable;
       } else if (st.vehicle_id() == vehicle) {
         states_by_seq.emplace(st.seq(), &m);
       }
-    } else if (sp_ch.count(m.channel_id)) {
-      if (!sp_dec.decode(m.data.data(), m.data.size(), sp)) {
+    } else if (plan_ch.count(m.channel_id)) {  // every plan: the one active at --start is older
+      if (!plan_dec.decode(m.data.data(), m.data.size(), plan)) {
         ++undecodable;
-      } else if (sp.vehicle_id() == vehicle) {
-        setpoints_by_seq.emplace(sp.seq(), &m);
+      } else if (plan.vehicle_id() == vehicle) {
+        plans_by_seq.emplace(plan.seq(), RecordedPlan{&m, plan.final_through_ns()});
       }
     } else if (cmd_ch.count(m.channel_id)) {
+      if (m.log_time < start) continue;
       if (!cmd_dec.decode(m.data.data(), m.data.size(), cmd)) {
         ++undecodable;
       } else if (cmd.vehicle_id() == vehicle && cmd.state_seq() != 0) {
-        answers.push_back({m.publish_time, cmd.seq(), cmd.state_seq(), cmd.setpoint_seq()});
+        answers.push_back({m.publish_time, cmd.seq(), cmd.state_seq(), cmd.state_stamp_ns()});
       }
     }
   }
@@ -379,31 +391,39 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   std::stable_sort(answers.begin(), answers.end(), [](const Answer& a, const Answer& b) {
     return a.publish_time != b.publish_time ? a.publish_time < b.publish_time : a.seq < b.seq;
   });
-  const bool paced_by_commands = !answers.empty();
-  if (!paced_by_commands)
-    spdlog::warn("{} has no recorded ThrustCommands answering states of '{}': recorded order, one answer per state",
-                 o.file, vehicle);
-  spdlog::info("replaying vehicle '{}': {} states, {} setpoints, {} recorded answers", vehicle, states_by_seq.size(),
-               setpoints_by_seq.size(), answers.size());
+  if (answers.empty()) {
+    spdlog::error("{} has no recorded ThrustCommands answering states of '{}': nothing to reproduce", o.file, vehicle);
+    return 1;
+  }
+  const bool has_watermark = std::any_of(plans_by_seq.begin(), plans_by_seq.end(),
+                                         [](const auto& p) { return p.second.final_through_ns > 0; });
+  if (!has_watermark) {
+    spdlog::error("{}: its plans carry no lockstep watermark (a realtime recording, or no uuv/depth_plan "
+                  "recorded): play --lockstep replays lockstep recordings only",
+                  o.file);
+    return 1;
+  }
+  spdlog::info("replaying vehicle '{}': {} states, {} plan samples, {} recorded answers", vehicle,
+               states_by_seq.size(), plans_by_seq.size(), answers.size());
 
   auto part = make_participant(c, "uuv_bag_play");
   Writer<msg::VehicleState> states(*part, dds::QosClass::kPeriodicLockstep, c);
-  Writer<msg::DepthSetpoint> setpoints(*part, dds::QosClass::kPeriodicLockstep, c);
+  Writer<msg::DepthPlan> plans(*part, dds::QosClass::kPlan, c);
   Wakeup wake;
   CommandReader commands(*part, wake);
-  if (!wait_matched({&states, &setpoints}, o.wait_match_s, [&] { return commands.matched() > 0; })) {
-    spdlog::error("no controller matched within {:g} s (states {}, setpoints {}, commands {} matched) on domain {}",
-                  o.wait_match_s, states.matched(), setpoints.matched(), commands.matched(), c.domain_id);
+  if (!wait_matched({&states, &plans}, o.wait_match_s, [&] { return commands.matched() > 0; })) {
+    spdlog::error("no controller matched within {:g} s (states {}, plans {}, commands {} matched) on domain {}",
+                  o.wait_match_s, states.matched(), plans.matched(), commands.matched(), c.domain_id);
     return 1;
   }
-  // Both writers matched the controller's readers; its readers may not have matched them
-  // yet. Nothing to wait for: a sample it drops before that is unacknowledged, so the
-  // writer repairs it at the next heartbeat (5 ms) once the reader knows it (the writer
-  // knew the reader when writing, so the sample is relevant to it).
 
   std::vector<msg::ThrustCommand> got;
-  std::map<std::uint64_t, std::uint64_t> got_per_seq, expected_per_seq;
-  std::uint64_t timeouts = 0, ack_timeouts = 0, missing_states = 0, missing_setpoints = 0, expected_total = 0;
+  std::map<std::uint64_t, std::uint64_t> got_per_seq;
+  std::map<std::uint64_t, std::uint64_t> expected_per_seq;
+  std::uint64_t timeouts = 0;
+  std::uint64_t ack_timeouts = 0;
+  std::uint64_t missing_states = 0;
+  std::uint64_t expected_total = 0;
   std::uint64_t after_end = 0;
   std::uint64_t states_written = 0;
   auto absorb = [&] {
@@ -429,61 +449,37 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
       wake.pending = false;
     }
   };
-  // Setpoints are acknowledged in batches of at most 16: the controller's reader keeps the
-  // last 16 per vehicle (periodic_lockstep_reader) until its loop takes them, and the
-  // writer's history is KEEP_LAST 64 (an unacknowledged sample pushed out of it would never
-  // arrive). The last setpoint of a batch is the one the next state needs.
-  std::size_t unacked = 0;
-  auto ack_setpoints = [&] {
-    if (unacked == 0) return;
-    if (!setpoints.wait_acked(o.step_timeout_s) && ack_timeouts++ < 5)
-      spdlog::warn("setpoints not acknowledged by the controller within {:g} s", o.step_timeout_s);
-    unacked = 0;
-  };
-  auto write_setpoint = [&](const mcap::Message& m) {
-    setpoints.write(m.data.data(), m.data.size());
-    if (++unacked >= 16) ack_setpoints();
+  // A plan sample is acknowledged before the next is written: the writer keeps the last one
+  // per vehicle (plan class), and the controller must take every decision in order.
+  auto write_plan = [&](const mcap::Message& m) {
+    plans.write(m.data.data(), m.data.size());
+    if (!plans.wait_acked(o.step_timeout_s) && ack_timeouts++ < 5)
+      spdlog::warn("a plan sample was not acknowledged by the controller within {:g} s", o.step_timeout_s);
   };
 
   const auto t0 = Clock::now();
-  if (paced_by_commands) {
-    auto next_sp = setpoints_by_seq.begin();
-    const std::uint64_t last_state = states_by_seq.empty() ? 0 : states_by_seq.rbegin()->first;
-    for (const Answer& a : answers) {
-      if (dds::shutdown_requested()) break;
-      if (a.state_seq > last_state) {  // the recording ends before that state (see README)
-        ++after_end;
-        continue;
-      }
-      const auto st_it = states_by_seq.find(a.state_seq);
-      if (st_it == states_by_seq.end()) {  // the recorder missed it: this answer cannot be replayed
-        if (missing_states++ < 5) spdlog::warn("state seq {} is answered in the recording but not recorded", a.state_seq);
-        continue;
-      }
-      if (a.setpoint_seq != 0 && setpoints_by_seq.count(a.setpoint_seq) == 0 && missing_setpoints++ < 5)
-        spdlog::warn("setpoint seq {} (used for state seq {}) is not in the recording", a.setpoint_seq, a.state_seq);
-      for (; next_sp != setpoints_by_seq.end() && next_sp->first <= a.setpoint_seq; ++next_sp) write_setpoint(*next_sp->second);
-      ack_setpoints();
-      states.write(st_it->second->data.data(), st_it->second->data.size());
-      ++states_written;
-      wait_for(a.state_seq);
+  auto next_plan = plans_by_seq.begin();
+  std::int64_t written_through_ns = -1;
+  const std::uint64_t last_state = states_by_seq.empty() ? 0 : states_by_seq.rbegin()->first;
+  for (const Answer& a : answers) {
+    if (dds::shutdown_requested()) break;
+    if (a.state_seq > last_state) {  // the recording ends before that state (see README)
+      ++after_end;
+      continue;
     }
-  } else {  // each state once, after the setpoints (in seq order) up to its own time
-    auto next_sp = setpoints_by_seq.begin();
-    for (const auto& [seq, m] : states_by_seq) {
-      if (dds::shutdown_requested()) break;
-      if (!st_dec.decode(m->data.data(), m->data.size(), st)) continue;
-      for (; next_sp != setpoints_by_seq.end(); ++next_sp) {
-        if (!sp_dec.decode(next_sp->second->data.data(), next_sp->second->data.size(), sp) ||
-            sp.stamp_ns() > st.stamp_ns())
-          break;
-        write_setpoint(*next_sp->second);
-      }
-      ack_setpoints();
-      states.write(m->data.data(), m->data.size());
-      ++states_written;
-      wait_for(seq);
+    const auto st_it = states_by_seq.find(a.state_seq);
+    if (st_it == states_by_seq.end()) {  // the recorder missed it: this answer cannot be replayed
+      if (missing_states++ < 5) spdlog::warn("state seq {} is answered in the recording but not recorded", a.state_seq);
+      continue;
     }
+    while (written_through_ns < a.state_stamp_ns && next_plan != plans_by_seq.end()) {
+      write_plan(*next_plan->second.message);
+      written_through_ns = next_plan->second.final_through_ns;
+      ++next_plan;
+    }
+    states.write(st_it->second->data.data(), st_it->second->data.size());
+    ++states_written;
+    wait_for(a.state_seq);
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(100));  // stragglers (e.g. duplicates)
   absorb();
@@ -504,13 +500,13 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   }
   std::uint64_t answered = 0;
   for (const auto& k : got) answered += k.state_seq() != 0;
-  std::printf("play --lockstep: %" PRIu64 " states written, %" PRIu64 " setpoints, %" PRIu64
+  std::printf("play --lockstep: %" PRIu64 " states written, %" PRIu64 " plan samples, %" PRIu64
               " answers received for %" PRIu64 " expected (%zu commands in all), %" PRIu64 " timeouts, %" PRIu64
-              " unacknowledged setpoint batches, %" PRIu64 " recorded answers without their state, %" PRIu64
-              " without their setpoint, %" PRIu64 " answering states after the last recorded one, %.2f s\n",
-              states_written, setpoints.written, answered, expected_total, got.size(), timeouts, ack_timeouts,
-              missing_states, missing_setpoints, after_end, secs);
-  return timeouts == 0 && missing_states == 0 && missing_setpoints == 0 ? 0 : 3;
+              " unacknowledged plan samples, %" PRIu64 " recorded answers without their state, %" PRIu64
+              " answering states after the last recorded one, %.2f s\n",
+              states_written, plans.written, answered, expected_total, got.size(), timeouts, ack_timeouts,
+              missing_states, after_end, secs);
+  return timeouts == 0 && missing_states == 0 ? 0 : 3;
 }
 
 }  // namespace

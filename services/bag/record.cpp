@@ -147,7 +147,7 @@ dds::QosClass effective_class(dds::QosClass topic_class, bool lockstep) {
 
 std::optional<dds::QosClass> class_from_name(const std::string& name) {
   for (auto c : {dds::QosClass::kPeriodic, dds::QosClass::kPeriodicLockstep, dds::QosClass::kCommandState,
-                 dds::QosClass::kStatus}) {
+                 dds::QosClass::kStatus, dds::QosClass::kPlan}) {
     if (dds::qos_class_name(c) == name) return c;
   }
   return std::nullopt;

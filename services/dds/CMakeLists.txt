@@ -16,6 +16,7 @@ uuv_generate_idl(
     DepthGoal.idl
     GoalStatus.idl
     DepthSetpoint.idl
+    DepthPlan.idl
     VehicleState.idl
     ThrustCommand.idl
     ThrusterStatus.idl

@@ -77,7 +77,7 @@ int run_planner(service::Context& ctx, const Args& a) {
   // KEEP_ALL, so a planner that lags back-pressures the loop instead of losing samples.
   dds::Subscriber<msg::VehicleState> state_in(part, service::monitor_endpoint(ctx), [&wake] { wake.notify(); });
   state_in.listen();
-  dds::Subscriber<msg::DepthSetpoint> sp_in(part, service::monitor_endpoint(ctx, 21));  // <= lead + 1 per step
+  dds::Subscriber<msg::DepthSetpoint> sp_in(part, service::monitor_endpoint(ctx));  // one observation per state
   dds::Subscriber<msg::ThrustCommand> cmd_in(part, service::monitor_endpoint(ctx));
   ctx.log->info("mission '{}' ({}): {} legs, goal ids {}..{}, {} clock", spec.name, spec.file, spec.legs.size(),
                 id_base, id_base + spec.legs.size() - 1, service::to_string(ctx.clock));

@@ -46,7 +46,7 @@ def main():
             (not missing, f"every key present (missing: {missing})"),
             (r.get("service") == "bag_record", "service is bag_record"),
             (set(r.get("reception_lag_ms", {})) == {"mean", "max"}, "reception_lag_ms has mean and max"),
-            (len(r.get("topics", {})) == 6, f"six topics counted ({sorted(r.get('topics', {}))})"),
+            (len(r.get("topics", {})) == 7, f"seven topics counted ({sorted(r.get('topics', {}))})"),
             (os.path.exists(name), "the recording exists under that name"),
         ]
         ok = True

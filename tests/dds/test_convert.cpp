@@ -5,10 +5,13 @@
 
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <string>
 
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/topics.hpp"
+#include "uuv/stack/controller_core.hpp"
+#include "uuv/stack/trajectory_generator.hpp"
 
 namespace uuv::dds {
 namespace {
@@ -140,6 +143,134 @@ TEST(DdsConvert, SetpointSegmentOutOfRangeIsClamped) {
   msg::DepthSetpoint m;
   m.segment_index(std::numeric_limits<std::uint32_t>::max());
   EXPECT_EQ(from_msg(m).sp.segment, std::numeric_limits<int>::max());
+}
+
+namespace {
+stack::PlanMessage random_plan(std::mt19937_64& rng, const core::VehicleParams& v) {
+  std::uniform_real_distribution<double> depth(0.0, 40.0);
+  std::uniform_real_distribution<double> speed(-1.5, 1.5);
+  stack::PlanMessage m;
+  m.stamp_ns = static_cast<stack::Nanos>(rng() % 1'000'000'000'000);
+  m.seq = rng() % 1000 + 1;
+  m.plan_id = static_cast<std::uint32_t>(rng() % 100 + 1);
+  m.decided_at_ns = static_cast<stack::Nanos>(rng() % 1'000'000'000'000);
+  m.final_through_ns = m.decided_at_ns + 100'000'000;
+  m.piece_count = 1 + static_cast<int>(rng() % 2);
+  for (int i = 0; i < m.piece_count; ++i) {
+    stack::PlanPiece& p = m.pieces[static_cast<std::size_t>(i)];
+    p.start_ns = m.decided_at_ns + i * 10'000'000;
+    p.goal_id = static_cast<std::uint32_t>(rng() % 50 + 1);
+    core::TrajectoryOptions o = v.trajectory;
+    o.continuity = rng() % 2 == 0 ? core::Continuity::Paper : core::Continuity::Smooth;
+    const core::ForcePair& f = rng() % 2 == 0 ? v.time_optimal : v.energy_saving;
+    EXPECT_EQ(core::DepthPlan::compute(v.model, f, o, {0.0, depth(rng), speed(rng)}, depth(rng), p.plan),
+              core::PlanError::Ok);
+  }
+  return m;
+}
+}  // namespace
+
+// GIVEN seeded random plans (both continuities, both force pairs, any start velocity) WHEN
+// sent as msg::DepthPlan through CDR and rebuilt THEN the controller's reference evaluates
+// bit-identically to uuv::core evaluating the generator's plan, at 200 random times each.
+TEST(DdsConvert, PlanRoundTripEvaluatesBitIdentically) {
+  core::VehicleParams v;
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 300; ++trial) {
+    const stack::PlanMessage sent = random_plan(rng, v);
+    const msg::DepthPlan wire = cdr_round_trip(to_msg(sent, "uuv-01"));
+    EXPECT_EQ(vehicle_of(wire), "uuv-01");
+    stack::PlanMessage got;
+    ASSERT_EQ(plan_from_msg(wire, got), "") << "trial " << trial;
+    EXPECT_EQ(got.stamp_ns, sent.stamp_ns);
+    EXPECT_EQ(got.seq, sent.seq);
+    EXPECT_EQ(got.plan_id, sent.plan_id);
+    EXPECT_EQ(got.decided_at_ns, sent.decided_at_ns);
+    EXPECT_EQ(got.final_through_ns, sent.final_through_ns);
+    ASSERT_EQ(got.piece_count, sent.piece_count);
+    for (int i = 0; i < sent.piece_count; ++i) {
+      const stack::PlanPiece& a = sent.pieces[static_cast<std::size_t>(i)];
+      const stack::PlanPiece& b = got.pieces[static_cast<std::size_t>(i)];
+      EXPECT_EQ(b.start_ns, a.start_ns);
+      EXPECT_EQ(b.goal_id, a.goal_id);
+      EXPECT_EQ(b.plan.end_time(), a.plan.end_time());
+      EXPECT_EQ(b.plan.target(), a.plan.target());
+      std::uniform_real_distribution<double> when(-1.0, a.plan.end_time() + 5.0);
+      for (int k = 0; k < 200; ++k) {
+        const double t = when(rng);
+        const core::Setpoint x = a.plan.evaluate(t);
+        const core::Setpoint y = b.plan.evaluate(t);
+        ASSERT_EQ(x.depth_m, y.depth_m) << "trial " << trial << " t " << t;
+        ASSERT_EQ(x.velocity_mps, y.velocity_mps);
+        ASSERT_EQ(x.accel_mps2, y.accel_mps2);
+        ASSERT_EQ(x.thrust_n, y.thrust_n);
+        ASSERT_EQ(x.segment, y.segment);
+      }
+    }
+  }
+}
+
+// GIVEN a generator's decision WHEN the controller gets it over the wire THEN its command's
+// reference at any state stamp is the generator's own reference there, bit for bit.
+TEST(DdsConvert, TheControllerTracksTheGeneratorsReferenceExactly) {
+  core::VehicleParams v;
+  stack::TrajectoryGeneratorCore gen(v, stack::TrajectoryGeneratorCore::Options{});
+  stack::ControllerCore ctl(v);
+  std::vector<stack::GoalStatusUpdate> st;
+  gen.on_goal(stack::Goal{1, 6.0, stack::GoalKind::EnergySaving, 0, 0}, nullptr);
+  stack::StateSample s;
+  gen.on_state(s, st);
+  stack::PlanMessage got;
+  ASSERT_EQ(plan_from_msg(cdr_round_trip(to_msg(gen.plan_message(), "v")), got), "");
+  ctl.on_plan(got);
+  for (stack::Nanos t = 0; t < 30'000'000'000; t += 10'000'000) {
+    s.stamp_ns = t;
+    const core::Setpoint want = gen.reference(t);
+    const core::Setpoint have = ctl.on_state(s).desired;
+    ASSERT_EQ(have.depth_m, want.depth_m) << t;
+    ASSERT_EQ(have.velocity_mps, want.velocity_mps);
+    ASSERT_EQ(have.thrust_n, want.thrust_n);
+  }
+}
+
+// GIVEN malformed plans WHEN read THEN each is refused with a reason naming what is wrong.
+TEST(DdsConvert, AMalformedPlanIsRefusedWithItsReason) {
+  core::VehicleParams v;
+  std::mt19937_64 rng(11);
+  const msg::DepthPlan good = to_msg(random_plan(rng, v), "v");
+  stack::PlanMessage out;
+  ASSERT_EQ(plan_from_msg(good, out), "");
+  auto refused = [&](msg::DepthPlan m, const std::string& what) {
+    stack::PlanMessage p;
+    const std::string why = plan_from_msg(m, p);
+    EXPECT_NE(why.find(what), std::string::npos) << "got '" << why << "', want '" << what << "'";
+  };
+  msg::DepthPlan m = good;
+  m.version(2);
+  refused(m, "version 2");
+  m = good;
+  m.pieces().clear();
+  refused(m, "pieces: 1 or 2");
+  m = good;
+  m.pieces().push_back(m.pieces()[0]);
+  m.pieces().push_back(m.pieces()[0]);
+  m.pieces().resize(3);
+  refused(m, "pieces: 1 or 2");
+  m = good;
+  m.pieces()[0].arcs()[0].t_end_s(std::nan(""));
+  refused(m, "pieces[0]: arcs");
+  m = good;
+  m.pieces()[0].arcs().back().kind(msg::ARC_CRUISE);
+  refused(m, "no final hold");
+  m = good;
+  m.pieces()[0].arcs()[0].kind(static_cast<msg::PlanArcKind>(9));
+  refused(m, "kind: unknown");
+  m = good;
+  m.pieces()[0].a_over_b_m(-1.0);
+  refused(m, "pieces[0]: arcs");
+  m = good;
+  m.pieces()[0].arcs()[0].sign(0.5);
+  refused(m, "pieces[0]: arcs");
 }
 
 TEST(DdsConvert, StateRoundTrip) {

@@ -31,7 +31,7 @@ enable_language(C)
 # One idlc command per IDL (idlc writes only the file it is given), into the build tree.
 set(uuv_interop_idl_dir "${PROJECT_SOURCE_DIR}/idl")
 set(uuv_interop_gen_dir "${CMAKE_CURRENT_BINARY_DIR}/cyclone_gen")
-set(uuv_interop_idls Common DepthGoal GoalStatus DepthSetpoint VehicleState ThrustCommand
+set(uuv_interop_idls Common DepthGoal GoalStatus DepthPlan DepthSetpoint VehicleState ThrustCommand
                      ThrusterStatus)
 set(uuv_interop_sources "")
 foreach(stem IN LISTS uuv_interop_idls)

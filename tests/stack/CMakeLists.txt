@@ -3,5 +3,5 @@
 uuv_add_test(test_stack
   SOURCES test_goal.cpp test_trajectory_generator.cpp test_controller_core.cpp
           test_arming_gate.cpp test_mission_sequencer.cpp test_state_timeout.cpp
-          test_goal_schedule.cpp test_answer_queue.cpp
+          test_goal_schedule.cpp
   LIBS uuv::stack LABELS core)

@@ -31,15 +31,12 @@ TEST(StackMission, SequencesLegsAndReports) {
       for (const auto& st : L.gen.on_goal(*g, nullptr)) m.on_status(st);
     }
     L.statuses.clear();
-    std::vector<SetpointSample> sps;
-    L.gen.on_state(s, sps, L.statuses);
+    L.gen.on_state(s, L.statuses);
     for (const auto& st : L.statuses) m.on_status(st);
-    for (const auto& sp : sps) {
-      L.ctl.on_setpoint(sp);
-      m.on_setpoint(sp);
-    }
-    m.on_state(s);
+    L.deliver();
     const auto c = L.ctl.on_state(s);
+    if (c.has_reference) m.on_setpoint(setpoint_observation(c, s, L.k + 1));  // the controller's observation
+    m.on_state(s);
     m.on_command(c.heave_force_n, s.stamp_ns);
     L.x = L.plant.step_rk4(static_cast<double>(L.k) * L.dt, L.x, L.plant.clip(c.heave_force_n), L.dt);
     ++L.k;

@@ -53,7 +53,8 @@ TEST(StackGenerator, RestartedGeneratorPicksUpTheGoalMidMotion) {
   L.gen.on_goal(g, nullptr);
   for (int i = 0; i < 4000; ++i) L.step();
   const double v_before = L.x.velocity_mps;
-  L.gen = TrajectoryGeneratorCore(v, TrajectoryGeneratorCore::Options{1'000'000, 2, 50'000'000, 0.25});
+  L.gen = TrajectoryGeneratorCore(v, uuv::stack::testing::loop_options(L.period));
+  L.delivered_plan_id = 0;
   L.gen.on_goal(g, nullptr);  // transient-local re-delivery
   const auto c = L.step();
   EXPECT_EQ(c.mode, ControlMode::Tracking);
@@ -86,79 +87,119 @@ namespace {
 // The generator fed states that sit `off_m` from its own reference (a vehicle tracking the
 // plan, with an estimate `off_m` away), until `until_ns`; returns the last state's stamp.
 Nanos track(TrajectoryGeneratorCore& gen, Nanos from_ns, Nanos until_ns, Nanos period, double off_m,
-            std::vector<SetpointSample>& sps, std::vector<GoalStatusUpdate>& st) {
+            std::vector<GoalStatusUpdate>& st) {
   Nanos t = from_ns;
   for (; t <= until_ns; t += period) {
     StateSample s;
     s.stamp_ns = t;
     s.seq = static_cast<std::uint64_t>(t / period) + 1;
     if (gen.has_plan()) {
-      const core::Setpoint r = gen.plan()->evaluate(to_s(t - gen.plan_start_ns()));
+      const core::Setpoint r = gen.reference(t);
       s.depth_m = r.depth_m + off_m;
       s.velocity_mps = r.velocity_mps;
     }
-    sps.clear();
-    gen.on_state(s, sps, st);
+    gen.on_state(s, st);
   }
   return t - period;
 }
 }  // namespace
 
 // GIVEN a vehicle holding a reached goal (its estimate 3 mm off the reference) WHEN a new
-// goal arrives THEN it is planned from the reference, exactly the hold setpoint (4 m, at
-// rest), starting `reference_start_periods` after the state it was decided at; the window
-// before that start still carries the old plan (old goal id), so the reference is continuous.
+// goal arrives THEN it is planned from the reference, exactly the hold (4 m, at rest),
+// starting reference_start_delay after the state it was decided at, and the plan message
+// carries the old plan as its first piece (the reference until the new start), so the
+// reference is continuous; the plan id counts the decision.
 // AND a goal decided 5 cm off the reference (> reference_start_m), or with the option at 0,
-// is planned from the measured state at that state's own stamp (the old behaviour).
-TEST(StackGenerator, AGoalWhileTrackingStartsFromTheReferenceAfterTheLead) {
+// is planned from the measured state at that state's own stamp: one piece.
+TEST(StackGenerator, AGoalWhileTrackingStartsFromTheReferenceAfterItsDelay) {
   core::VehicleParams v;
   const Nanos T = 10'000'000;
   for (const double off : {0.003, 0.05}) {
     for (const double ref_m : {0.02, 0.0}) {
       SCOPED_TRACE("offset " + std::to_string(off) + " m, reference_start " + std::to_string(ref_m) + " m");
-      TrajectoryGeneratorCore::Options o{T, 2, 50'000'000, 0.25};
+      TrajectoryGeneratorCore::Options o = uuv::stack::testing::loop_options(T);
       o.reference_start_m = ref_m;
-      o.reference_start_periods = 2;
+      o.reference_start_delay_ns = 2 * T;
       TrajectoryGeneratorCore gen(v, o);
-      std::vector<SetpointSample> sps;
       std::vector<GoalStatusUpdate> st;
+      EXPECT_EQ(gen.plan_id(), 0u);
       gen.on_goal(Goal{1, 4.0, GoalKind::TimeOptimal, 0, 0}, nullptr);
-      Nanos t = track(gen, 0, 10 * T, T, 0.0, sps, st);  // the first goal: from the state, at t = 0
+      Nanos t = track(gen, 0, 10 * T, T, 0.0, st);  // the first goal: from the state, at t = 0
       ASSERT_EQ(gen.plan_start_ns(), 0);
-      t = track(gen, t + T, from_s(12.0), T, off, sps, st);  // reached, holding 4 m
+      EXPECT_EQ(gen.plan_id(), 1u);
+      t = track(gen, t + T, from_s(12.0), T, off, st);  // reached, holding 4 m
       ASSERT_EQ(gen.active_goal(), 1u);
+      EXPECT_EQ(gen.plan_id(), 1u);  // holding decides nothing new
       gen.on_goal(Goal{2, 6.0, GoalKind::TimeOptimal, 0, t}, nullptr);
       st.clear();
-      t = track(gen, t + T, t + T, T, off, sps, st);  // the state the goal is decided at
+      t = track(gen, t + T, t + T, T, off, st);  // the state the goal is decided at
       ASSERT_EQ(gen.active_goal(), 2u);
+      EXPECT_EQ(gen.plan_id(), 2u);
       ASSERT_GE(st.size(), 2u);
       EXPECT_EQ(st[0].state, GoalState::Accepted);
+      const PlanMessage m = gen.plan_message();
+      EXPECT_EQ(m.plan_id, 2u);
+      EXPECT_EQ(m.decided_at_ns, t);
       const bool from_reference = off <= ref_m;
       if (from_reference) {
         EXPECT_EQ(gen.plan_start_ns(), t + 2 * T);
         EXPECT_EQ(st[0].plan_start_ns, t + 2 * T);
         const core::Setpoint p0 = gen.plan()->evaluate(0);
-        EXPECT_DOUBLE_EQ(p0.depth_m, 4.0);  // the hold setpoint, not the estimate 4.003
+        EXPECT_DOUBLE_EQ(p0.depth_m, 4.0);  // the hold, not the estimate 4.003
         EXPECT_DOUBLE_EQ(p0.velocity_mps, 0.0);
-        ASSERT_EQ(sps.size(), 2u);  // t+T (old plan, goal 1), t+2T (the new plan's start)
-        EXPECT_EQ(sps[0].stamp_ns, t + T);
-        EXPECT_EQ(sps[0].goal_id, 1u);
-        EXPECT_DOUBLE_EQ(sps[0].sp.depth_m, 4.0);
-        EXPECT_EQ(sps[1].stamp_ns, t + 2 * T);
-        EXPECT_EQ(sps[1].goal_id, 2u);
-        EXPECT_DOUBLE_EQ(sps[1].sp.depth_m, 4.0);
-        EXPECT_GT(sps[1].sp.accel_mps2, 0.5);  // the time-optimal start: full thrust down
+        ASSERT_EQ(m.piece_count, 2);
+        EXPECT_EQ(m.pieces[0].goal_id, 1u);  // the old plan until the new one starts
+        EXPECT_EQ(m.pieces[0].start_ns, 0);
+        EXPECT_EQ(m.pieces[1].goal_id, 2u);
+        EXPECT_EQ(m.pieces[1].start_ns, t + 2 * T);
+        EXPECT_DOUBLE_EQ(gen.reference(t + T).depth_m, 4.0);
+        EXPECT_GT(gen.reference(t + 2 * T).accel_mps2, 0.5);  // the time-optimal start: full thrust down
       } else {
         EXPECT_EQ(gen.plan_start_ns(), t);
         EXPECT_NEAR(gen.plan()->evaluate(0).depth_m, 4.0 + off, 1e-12);  // from the estimate
-        ASSERT_EQ(sps.size(), 3u);  // t (the plan starts at this state), t+T, t+2T
-        EXPECT_EQ(sps[0].stamp_ns, t);
-        EXPECT_EQ(sps[0].goal_id, 2u);
+        ASSERT_EQ(m.piece_count, 1);
+        EXPECT_EQ(m.pieces[0].goal_id, 2u);
+        EXPECT_EQ(m.pieces[0].start_ns, t);
       }
       // Either way the goal is flown: reached, then holding 6 m.
-      track(gen, t + T, t + from_s(10.0), T, 0.0, sps, st);
+      const Nanos end = track(gen, t + T, t + from_s(10.0), T, 0.0, st);
       EXPECT_EQ(st.back().state, GoalState::Reached);
-      EXPECT_NEAR(sps.back().sp.depth_m, 6.0, 1e-9);
+      EXPECT_NEAR(gen.reference(end).depth_m, 6.0, 1e-9);
     }
   }
+}
+
+// GIVEN lockstep delays (every decision starts L after its state) WHEN the generator has
+// processed state t THEN its watermark is t + L, and no plan it decides later starts at or
+// before that watermark.
+TEST(StackGenerator, TheWatermarkBoundsEveryLaterDecision) {
+  core::VehicleParams v;
+  const Nanos T = 10'000'000;
+  TrajectoryGeneratorCore::Options o = uuv::stack::testing::loop_options(T);
+  o.reference_start_delay_ns = 10 * T;
+  o.state_start_delay_ns = 10 * T;
+  TrajectoryGeneratorCore gen(v, o);
+  std::vector<GoalStatusUpdate> st;
+  Nanos watermark = -1;
+  std::uint32_t seen = 0;
+  gen.on_goal(Goal{1, 4.0, GoalKind::TimeOptimal, 0, 0}, nullptr);
+  for (Nanos t = 0; t <= from_s(30.0); t += T) {
+    if (t == from_s(8.0)) gen.on_goal(Goal{2, 2.0, GoalKind::TimeOptimal, 0, t}, nullptr);
+    if (t == from_s(8.05)) gen.on_goal(Goal{3, 7.0, GoalKind::EnergySaving, 0, t}, nullptr);
+    StateSample s;
+    s.stamp_ns = t;
+    s.seq = static_cast<std::uint64_t>(t / T) + 1;
+    // A vehicle that falls 0.5 m behind at 20 s: a replan from the state.
+    const double lag = t >= from_s(20.0) && t < from_s(20.02) ? 0.5 : 0.0;
+    s.depth_m = gen.has_plan() ? gen.reference(t).depth_m + lag : 0.0;
+    gen.on_state(s, st);
+    if (gen.plan_id() != seen) {
+      seen = gen.plan_id();
+      EXPECT_GT(gen.plan_message().newest().start_ns, watermark) << "decision " << seen << " at t = " << to_s(t);
+      EXPECT_EQ(gen.plan_message().newest().start_ns, t + 10 * T);
+    }
+    watermark = gen.decided_through(t);
+    EXPECT_EQ(watermark, t + 10 * T);
+  }
+  EXPECT_GE(seen, 4u);  // goals 1, 2, 3 and the replan
 }

@@ -106,6 +106,8 @@ const char* describe(PlanError e) noexcept {
     case PlanError::InvalidForces:
       return "forces must satisfy u1 < N < u2 (braking net force < 0 < driving net force)";
     case PlanError::InvalidXi: return "xi must be in (0, 1)";
+    case PlanError::InvalidArcs:
+      return "arcs: count not in 1..6, a non-finite value, an unknown kind or sign, unordered times, or no final hold";
   }
   return "unknown";
 }
@@ -333,6 +335,34 @@ Setpoint DepthPlan::evaluate(double t_s) const noexcept {
   Setpoint sp = arcs_[static_cast<std::size_t>(i)].evaluate(t_s, a_over_b_);
   sp.segment = i;
   return sp;
+}
+
+PlanError DepthPlan::assemble(const Arc* arcs, int count, double a_over_b, double target_m,
+                              double end_time_s, DepthPlan& out) noexcept {
+  if (arcs == nullptr || count < 1 || count > kMaxSegments) return PlanError::InvalidArcs;
+  if (!std::isfinite(a_over_b) || !(a_over_b > 0) || !std::isfinite(target_m) || !std::isfinite(end_time_s))
+    return PlanError::InvalidArcs;
+  for (int i = 0; i < count; ++i) {
+    const Arc& arc = arcs[i];
+    const bool known_kind = arc.kind == ArcKind::Accelerate || arc.kind == ArcKind::Decay ||
+                            arc.kind == ArcKind::Brake || arc.kind == ArcKind::Cruise || arc.kind == ArcKind::Hold;
+    if (!known_kind || (arc.sign != 1.0 && arc.sign != -1.0)) return PlanError::InvalidArcs;
+    const double values[] = {arc.t_start_s,  arc.t_end_s,    arc.z_start_m, arc.v_scale_mps,
+                             arc.rate_per_s, arc.phase0,     arc.thrust_n};
+    for (const double v : values)
+      if (!std::isfinite(v)) return PlanError::InvalidArcs;
+    if (arc.t_end_s < arc.t_start_s) return PlanError::InvalidArcs;
+    if (i > 0 && arc.t_start_s != arcs[i - 1].t_end_s) return PlanError::InvalidArcs;
+  }
+  if (arcs[count - 1].kind != ArcKind::Hold) return PlanError::InvalidArcs;
+  DepthPlan p;
+  for (int i = 0; i < count; ++i) p.arcs_[static_cast<std::size_t>(i)] = arcs[i];
+  p.n_ = count;
+  p.a_over_b_ = a_over_b;
+  p.target_m_ = target_m;
+  p.ms_.te_s = end_time_s;
+  out = p;
+  return PlanError::Ok;
 }
 
 }  // namespace uuv::core

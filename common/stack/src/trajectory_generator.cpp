@@ -49,17 +49,20 @@ void TrajectoryGeneratorCore::start_plan(const Goal& g, const StateSample& s,
     arrival = g.arrival_time_s - to_s(s.stamp_ns - t0);
   }
   // From the reference (see Options::reference_start_m): a new goal while the vehicle
-  // tracks the active plan starts reference_start_periods later, from the active plan's
-  // setpoint at that time. Otherwise (no plan yet, a replan, off the reference): from the
-  // measured state, now.
+  // tracks the active plan starts reference_start_delay_ns later, from the active plan's
+  // reference at that time. Otherwise (no plan yet, a replan, off the reference): from the
+  // measured state, state_start_delay_ns later.
   StateSample from = s;
-  if (!replan && active_ && o_.reference_start_m > 0 &&
-      std::fabs(s.depth_m - reference(s.stamp_ns).depth_m) <= o_.reference_start_m) {
-    from.stamp_ns = s.stamp_ns + o_.reference_start_periods * o_.period_ns;
+  const bool on_reference = !replan && active_ && o_.reference_start_m > 0 &&
+                            std::fabs(s.depth_m - reference(s.stamp_ns).depth_m) <= o_.reference_start_m;
+  if (on_reference) {
+    from.stamp_ns = s.stamp_ns + o_.reference_start_delay_ns;
     const core::Setpoint r = reference(from.stamp_ns);
     from.depth_m = r.depth_m;
     from.velocity_mps = r.velocity_mps;
     from.accel_mps2 = r.accel_mps2;
+  } else {
+    from.stamp_ns = s.stamp_ns + o_.state_start_delay_ns;
   }
   core::DepthPlan p;
   std::string why;
@@ -78,7 +81,7 @@ void TrajectoryGeneratorCore::start_plan(const Goal& g, const StateSample& s,
   if (!replan && !(active_ && active_->id == g.id)) goal_accept_ns_ = s.stamp_ns;
   const bool preempt = active_ && active_->id != g.id && !reached_;
   if (preempt) out.push_back(status(*active_, GoalState::Aborted, "preempted by goal " + std::to_string(g.id)));
-  if (from.stamp_ns > s.stamp_ns) {  // the active plan runs on until the new one starts
+  if (active_ && from.stamp_ns > s.stamp_ns) {  // the active plan runs on until the new one starts
     prev_ = active_;
     prev_plan_ = plan_;
     prev_start_ns_ = plan_start_ns_;
@@ -88,18 +91,11 @@ void TrajectoryGeneratorCore::start_plan(const Goal& g, const StateSample& s,
   active_ = g;
   plan_ = p;
   plan_start_ns_ = from.stamp_ns;
+  decided_at_ns_ = s.stamp_ns;
+  ++plan_id_;
   reached_ = false;
   if (!replan) out.push_back(status(g, GoalState::Accepted));
   out.push_back(status(g, GoalState::Active, replan ? "replanned from the current state" : ""));
-}
-
-SetpointSample TrajectoryGeneratorCore::sample(Nanos t) const {
-  SetpointSample s;
-  s.stamp_ns = t;
-  s.valid_until_ns = t + o_.valid_for_ns;
-  s.goal_id = prev_ && t < plan_start_ns_ ? prev_->id : active_->id;  // as reference(t)
-  s.sp = reference(t);
-  return s;
 }
 
 core::Setpoint TrajectoryGeneratorCore::reference(Nanos t) const {
@@ -107,33 +103,44 @@ core::Setpoint TrajectoryGeneratorCore::reference(Nanos t) const {
   return plan_.evaluate(to_s(t - plan_start_ns_));
 }
 
-void TrajectoryGeneratorCore::on_state(const StateSample& s, std::vector<SetpointSample>& sps,
-                                       std::vector<GoalStatusUpdate>& st, std::optional<Nanos> horizon_ns,
-                                       bool full_window) {
-  bool fresh = full_window;
+void TrajectoryGeneratorCore::on_state(const StateSample& s, std::vector<GoalStatusUpdate>& st) {
   if (pending_) {
     start_plan(*pending_, s, st, false);
-    fresh = fresh || (active_ && plan_start_ns_ == s.stamp_ns);
-  } else if (active_) {
-    if (std::fabs(s.depth_m - reference(s.stamp_ns).depth_m) > o_.replan_threshold_m) {
+  } else if (active_ && s.stamp_ns >= plan_start_ns_) {
+    if (std::fabs(s.depth_m - reference(s.stamp_ns).depth_m) > o_.replan_threshold_m)
       start_plan(*active_, s, st, true);  // e.g. after a controller outage
-      fresh = true;
-    }
   }
   if (!active_) return;
   if (!reached_ && to_s(s.stamp_ns - plan_start_ns_) >= plan_.end_time()) {
     reached_ = true;
     st.push_back(status(*active_, GoalState::Reached));
   }
-  // A plan that starts after this state (from the reference) replaces the window from the
-  // next stamp on; one that starts at it, from this state's own stamp.
-  const bool deferred = active_ && plan_start_ns_ > s.stamp_ns;
-  for (int j = fresh ? 0 : (o_.republish_window || deferred ? 1 : o_.lead); j <= o_.lead; ++j) {
-    if (horizon_ns && s.stamp_ns + j * o_.period_ns >= *horizon_ns) break;
-    SetpointSample x = sample(s.stamp_ns + j * o_.period_ns);
-    x.seq = ++seq_;
-    sps.push_back(x);
+}
+
+namespace {
+PlanPiece piece(Nanos start_ns, std::uint32_t goal_id, const core::DepthPlan& plan) {
+  PlanPiece p;
+  p.start_ns = start_ns;
+  p.goal_id = goal_id;
+  p.plan = plan;
+  return p;
+}
+}  // namespace
+
+PlanMessage TrajectoryGeneratorCore::plan_message() const {
+  PlanMessage m;
+  m.plan_id = plan_id_;
+  m.decided_at_ns = decided_at_ns_;
+  if (!active_) return m;
+  if (prev_) {
+    m.pieces[0] = piece(prev_start_ns_, prev_->id, prev_plan_);
+    m.pieces[1] = piece(plan_start_ns_, active_->id, plan_);
+    m.piece_count = 2;
+  } else {
+    m.pieces[0] = piece(plan_start_ns_, active_->id, plan_);
+    m.piece_count = 1;
   }
+  return m;
 }
 
 std::string GoalStatusLog::add(const GoalStatusUpdate& u, double z) {

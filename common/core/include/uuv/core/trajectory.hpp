@@ -74,6 +74,7 @@ enum class PlanError : std::uint8_t {
   InvalidModel,    ///< a <= 0 or b <= 0
   InvalidForces,   ///< not u1 < N < u2
   InvalidXi,       ///< xi not in (0, 1)
+  InvalidArcs,     ///< assembled arcs: bad count, kind, sign, non-finite or unordered times
 };
 const char* describe(PlanError e) noexcept;
 
@@ -92,6 +93,15 @@ class DepthPlan {
   static PlanError compute(const DepthModel& model, const ForcePair& forces,
                            const TrajectoryOptions& options, const PlanStart& start,
                            double target_m, DepthPlan& out) noexcept;
+
+  /// Rebuilds a plan from its arcs (a plan received over the wire): the arcs, a/b, the
+  /// target and the end time are all that evaluate(), target() and end_time() read, so the
+  /// rebuilt plan evaluates bit-identically to the one that was sent. Milestones other than
+  /// te_s are not carried and stay zero. Checks that 1 <= count <= kMaxSegments, every value
+  /// is finite, kinds and signs are valid, arcs are contiguous in time and the last one is
+  /// the hold; returns InvalidArcs (and leaves `out` unchanged) otherwise.
+  static PlanError assemble(const Arc* arcs, int count, double a_over_b, double target_m,
+                            double end_time_s, DepthPlan& out) noexcept;
 
   /// Desired depth, velocity, acceleration and designed thrust at absolute time t.
   /// Before the start it returns the start state; after t_e the hold at the target.

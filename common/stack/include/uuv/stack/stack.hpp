@@ -3,7 +3,7 @@
 // classes and publishes what it returns.
 #pragma once
 
-#include "uuv/stack/answer_queue.hpp"
+#include "uuv/stack/plan.hpp"
 #include "uuv/stack/arming_gate.hpp"
 #include "uuv/stack/controller_core.hpp"
 #include "uuv/stack/goal.hpp"

@@ -8,82 +8,89 @@
 #include "uuv/core/params.hpp"
 #include "uuv/core/trajectory.hpp"
 #include "uuv/stack/goal.hpp"
+#include "uuv/stack/plan.hpp"
 #include "uuv/stack/types.hpp"
 
 namespace uuv::stack {
 
-/// Trajectory generator: goal handling, planning from the reference or the state, publish-ahead
-/// setpoints for the next `lead` state times, goal status, replanning on divergence.
+/// Trajectory generator: turns goals into plans (feasibility; planned from the reference or
+/// from the measured state), watches the tracking (replans on divergence, reports REACHED)
+/// and reports goal status. It is not on the per-period path: it decides, and the controller
+/// evaluates the decided plan at each state (uuv/depth_plan, stack::PlanMessage).
 class TrajectoryGeneratorCore {
  public:
   struct Options {
-    Nanos period_ns = 10'000'000;      ///< control period (state rate)
-    int lead = 2;                      ///< setpoints published ahead per state
-    Nanos valid_for_ns = 50'000'000;   ///< validity of one setpoint sample after its stamp
     double replan_threshold_m = 0.25;  ///< |z - z_d| above this replans from the state
-    /// true: every state re-publishes the whole window t_{k+1} .. t_{k+lead} (a best-effort
-    /// reader that lost one still gets it); false (lockstep: reliable, nothing is lost): only
-    /// the new t_{k+lead}, the whole window only when a plan starts or replans.
-    bool republish_window = true;
     /// A new goal that arrives while the vehicle tracks the active plan (|z - z_d| at most
-    /// this) is planned from the active plan's setpoint (the reference), not from the
-    /// measured state: the new plan continues the reference exactly, so the estimate's noise
-    /// at that instant (1-3 mm in HIL) is not planned in as an error the controller must
-    /// take out while the thrusters step to the new plan's force. 0: always from the state.
+    /// this) is planned from the active plan's reference, not from the measured state: the
+    /// new plan continues the reference exactly, so the estimate's noise at that instant
+    /// (1-3 mm in HIL) is not planned in as an error the controller must take out while the
+    /// thrusters step to the new plan's force. 0: always from the state.
     double reference_start_m = 0.02;
-    /// Such a plan starts this many periods after the state it was decided at (the old plan
-    /// runs on until then), so its first setpoints reach the controller before their time
-    /// (no re-answer needed at a plan start). Realtime: lead; lockstep: 0 (the goal schedule
-    /// already starts it in the future).
-    int reference_start_periods = 0;
+    /// A plan from the reference starts this long after the state it was decided at (the
+    /// active plan is the reference until then). Realtime: one period, so the plan reaches
+    /// the controller before the next state, which is then answered with it; lockstep: the
+    /// decision lead (every decision starts that far ahead, see decided_through).
+    Nanos reference_start_delay_ns = 10'000'000;
+    /// A plan from the measured state (first goal, off the reference, a replan) starts this
+    /// long after its state. Realtime: 0 (the state is where the vehicle is now); lockstep:
+    /// the decision lead.
+    Nanos state_start_delay_ns = 0;
   };
   TrajectoryGeneratorCore(const core::VehicleParams& v, const Options& o) : v_(v), o_(o) {}
 
   /// A goal arrived (or was re-delivered). Rejections are answered at once; an acceptable
-  /// goal is planned from the next state (or immediately if `latest` is given).
+  /// goal is planned at the next state (or immediately if `latest` is given).
   std::vector<GoalStatusUpdate> on_goal(const Goal& g, const StateSample* latest);
 
-  /// A state arrived: plans a pending goal, replans on divergence, reports REACHED, and
-  /// appends the setpoints for stamp + period ... stamp + lead*period (and for the state's
-  /// own time when a plan starts at it).
-  /// `horizon_ns`: publish no setpoint stamped at or after it (a deferred goal starts there,
-  /// stack::GoalSchedule::next_due); `full_window`: publish t_k .. t_{k+lead} (a goal became
-  /// due at this state: whatever came of it, the controller gets the state's own setpoint).
-  void on_state(const StateSample& s, std::vector<SetpointSample>& setpoints,
-                std::vector<GoalStatusUpdate>& status, std::optional<Nanos> horizon_ns = std::nullopt,
-                bool full_window = false);
+  /// A state arrived: plans a pending goal, replans on divergence, reports REACHED.
+  void on_state(const StateSample& s, std::vector<GoalStatusUpdate>& status);
+
+  /// Every plan this generator decides after processing the state stamped `state_ns` starts
+  /// after the returned stack time (the lockstep watermark, PlanMessage::final_through_ns).
+  Nanos decided_through(Nanos state_ns) const {
+    return state_ns + std::min(o_.reference_start_delay_ns, o_.state_start_delay_ns);
+  }
 
   bool has_plan() const { return active_.has_value(); }
+  /// The number of the current decision (0: none yet); it changes with every new plan.
+  std::uint32_t plan_id() const { return plan_id_; }
+  /// The current decision as it travels (stamp, seq and watermark are the shell's).
+  PlanMessage plan_message() const;
   const core::DepthPlan* plan() const { return active_ ? &plan_ : nullptr; }
   Nanos plan_start_ns() const { return plan_start_ns_; }
   std::uint32_t active_goal() const { return active_ ? active_->id : 0; }
-
- private:
-  SetpointSample sample(Nanos t) const;
   /// The reference at time t: the previous plan before the active one starts (a plan from
   /// the reference starts in the future), the active plan from its start.
   core::Setpoint reference(Nanos t) const;
+
+ private:
   GoalStatusUpdate status(const Goal& g, GoalState st, std::string reason = {}) const;
-  void start_plan(const Goal& g, const StateSample& s, std::vector<GoalStatusUpdate>& status,
-                  bool replan);
+  void start_plan(const Goal& g, const StateSample& s, std::vector<GoalStatusUpdate>& status, bool replan);
 
   core::VehicleParams v_;
   Options o_;
-  std::optional<Goal> pending_, active_;
+  std::optional<Goal> pending_;
+  std::optional<Goal> active_;
   core::DepthPlan plan_;
   Nanos plan_start_ns_ = 0;
+  Nanos decided_at_ns_ = 0;
   std::optional<Goal> prev_;  ///< the plan that runs until plan_start_ns_ (a deferred start)
   core::DepthPlan prev_plan_;
   Nanos prev_start_ns_ = 0;
   Nanos goal_accept_ns_ = 0;
   bool reached_ = false;
   std::uint32_t last_rejected_ = 0;
-  std::uint64_t seq_ = 0;
+  std::uint32_t plan_id_ = 0;
 };
 
 /// What the generator's statuses amount to (its report), and the one log line of each.
 struct GoalStatusLog {
-  std::uint64_t accepted = 0, rejected = 0, replans = 0, reached = 0, aborted = 0;
+  std::uint64_t accepted = 0;
+  std::uint64_t rejected = 0;
+  std::uint64_t replans = 0;
+  std::uint64_t reached = 0;
+  std::uint64_t aborted = 0;
   /// Counts `u` and returns its log line ("" for a plain ACTIVE: nothing to say); `z_m` is
   /// the depth of the state it was decided at (NaN: none).
   std::string add(const GoalStatusUpdate& u, double z_m);

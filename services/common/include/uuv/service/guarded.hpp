@@ -161,10 +161,11 @@ inline StateInput state_input(const Context& ctx) {
   return StateInput("uuv/vehicle_state", guard::StateGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx)),
                     lockstep_step(ctx), !ctx.lockstep());
 }
-/// The generator's --lead is at most 20 periods: setpoints stamped that far ahead are fine.
+/// The controller's uuv/depth_setpoint observations are stamped with the state they answer:
+/// no future window.
 inline SetpointInput setpoint_input(const Context& ctx, bool advance_lost) {
   return SetpointInput("uuv/depth_setpoint",
-                       guard::SetpointGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx), 20 * ctx.period_ns),
+                       guard::SetpointGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx), 0),
                        advance_lost ? lockstep_step(ctx) : 0, !ctx.lockstep());
 }
 inline CommandInput command_input(const Context& ctx) {

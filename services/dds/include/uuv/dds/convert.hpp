@@ -6,6 +6,8 @@
 //   msg::DepthGoal      <-> stack::Goal                 (goal_id <-> id, mode <-> kind)
 //   msg::GoalStatus     <-> stack::GoalStatusUpdate     (mode <-> kind, *_s <-> *_ns)
 //   msg::DepthSetpoint  <-> stack::SetpointSample       (fields of the inner core::Setpoint)
+//   msg::DepthPlan      <-> stack::PlanMessage          (arcs copied exactly; from_msg checks
+//                                                        the layout: plan_from_msg)
 //   msg::VehicleState   <-> stack::StateSample
 //   msg::ThrustCommand  <-> stack::ThrustSample
 //   msg::ThrusterStatus <-> stack::ThrusterStatusSample
@@ -36,6 +38,7 @@
 #pragma once
 
 #include <uuv/msg/DepthGoal.h>
+#include <uuv/msg/DepthPlan.h>
 #include <uuv/msg/DepthSetpoint.h>
 #include <uuv/msg/GoalStatus.h>
 #include <uuv/msg/ThrustCommand.h>
@@ -48,6 +51,7 @@
 #include <string>
 #include <string_view>
 
+#include "uuv/stack/plan.hpp"
 #include "uuv/stack/stack.hpp"
 
 namespace uuv::dds {
@@ -267,6 +271,95 @@ inline stack::SetpointSample from_msg(const msg::DepthSetpoint& m) {
   s.sp.thrust_n = m.thrust_ff_n();
   s.valid_until_ns = m.valid_until_ns();
   return s;
+}
+
+/// Every field but the key (vehicle_id). Copies each arc's doubles exactly, so the
+/// controller's rebuilt plan evaluates bit-identically to the generator's.
+inline void fill(msg::DepthPlan& m, const stack::PlanMessage& p) {
+  m.stamp_ns(p.stamp_ns);
+  m.seq(p.seq);
+  m.version(stack::PlanMessage::kVersion);
+  m.plan_id(p.plan_id);
+  m.decided_at_ns(p.decided_at_ns);
+  m.final_through_ns(p.final_through_ns);
+  m.pieces().resize(static_cast<std::size_t>(p.piece_count));
+  for (int i = 0; i < p.piece_count; ++i) {
+    const stack::PlanPiece& piece = p.pieces[static_cast<std::size_t>(i)];
+    msg::PlanPiece& w = m.pieces()[static_cast<std::size_t>(i)];
+    w.start_ns(piece.start_ns);
+    w.goal_id(piece.goal_id);
+    w.a_over_b_m(piece.plan.a_over_b());
+    w.target_depth_m(piece.plan.target());
+    w.end_time_s(piece.plan.end_time());
+    w.arcs().resize(static_cast<std::size_t>(piece.plan.segment_count()));
+    for (int j = 0; j < piece.plan.segment_count(); ++j) {
+      const core::Arc& a = piece.plan.segment(j);
+      msg::PlanArc& wa = w.arcs()[static_cast<std::size_t>(j)];
+      wa.kind(static_cast<msg::PlanArcKind>(static_cast<std::uint32_t>(a.kind)));
+      wa.t_start_s(a.t_start_s);
+      wa.t_end_s(a.t_end_s);
+      wa.z_start_m(a.z_start_m);
+      wa.sign(a.sign);
+      wa.v_scale_mps(a.v_scale_mps);
+      wa.rate_per_s(a.rate_per_s);
+      wa.phase0(a.phase0);
+      wa.thrust_n(a.thrust_n);
+    }
+  }
+}
+
+inline msg::DepthPlan to_msg(const stack::PlanMessage& p, std::string_view vehicle_id) {
+  msg::DepthPlan m;
+  m.vehicle_id(detail::bounded<kMaxVehicleIdLength>(vehicle_id));
+  fill(m, p);
+  return m;
+}
+
+/// The plan of a wire message, or the reason it is not one: a version other than
+/// PlanMessage::kVersion, no piece or more than two, pieces not in start order, or a piece
+/// whose arcs core::DepthPlan::assemble refuses. Returns "" and fills `out` when it is.
+inline std::string plan_from_msg(const msg::DepthPlan& m, stack::PlanMessage& out) {
+  if (m.version() != stack::PlanMessage::kVersion)
+    return "version " + std::to_string(m.version()) + " (this build reads version 1)";
+  if (m.pieces().empty() || m.pieces().size() > out.pieces.size()) return "pieces: 1 or 2 expected";
+  stack::PlanMessage p;
+  p.stamp_ns = m.stamp_ns();
+  p.seq = m.seq();
+  p.plan_id = m.plan_id();
+  p.decided_at_ns = m.decided_at_ns();
+  p.final_through_ns = m.final_through_ns();
+  p.piece_count = static_cast<int>(m.pieces().size());
+  for (std::size_t i = 0; i < m.pieces().size(); ++i) {
+    const msg::PlanPiece& w = m.pieces()[i];
+    if (i > 0 && w.start_ns() < m.pieces()[i - 1].start_ns()) return "pieces: not in start order";
+    if (w.arcs().size() > static_cast<std::size_t>(core::DepthPlan::kMaxSegments))
+      return "pieces[" + std::to_string(i) + "].arcs: more than 6";
+    std::array<core::Arc, core::DepthPlan::kMaxSegments> arcs{};
+    for (std::size_t j = 0; j < w.arcs().size(); ++j) {
+      const msg::PlanArc& wa = w.arcs()[j];
+      const auto kind = static_cast<std::uint32_t>(wa.kind());
+      if (kind > static_cast<std::uint32_t>(core::ArcKind::Hold))
+        return "pieces[" + std::to_string(i) + "].arcs[" + std::to_string(j) + "].kind: unknown";
+      core::Arc& a = arcs[j];
+      a.kind = static_cast<core::ArcKind>(kind);
+      a.t_start_s = wa.t_start_s();
+      a.t_end_s = wa.t_end_s();
+      a.z_start_m = wa.z_start_m();
+      a.sign = wa.sign();
+      a.v_scale_mps = wa.v_scale_mps();
+      a.rate_per_s = wa.rate_per_s();
+      a.phase0 = wa.phase0();
+      a.thrust_n = wa.thrust_n();
+    }
+    stack::PlanPiece& piece = p.pieces[i];
+    piece.start_ns = w.start_ns();
+    piece.goal_id = w.goal_id();
+    const core::PlanError e = core::DepthPlan::assemble(arcs.data(), static_cast<int>(w.arcs().size()),
+                                                        w.a_over_b_m(), w.target_depth_m(), w.end_time_s(), piece.plan);
+    if (e != core::PlanError::Ok) return "pieces[" + std::to_string(i) + "]: " + core::describe(e);
+  }
+  out = p;
+  return {};
 }
 
 inline msg::VehicleState to_msg(const stack::StateSample& s, std::string_view vehicle_id) {

@@ -6,7 +6,8 @@
 //   topic                  type                     QoS class      deadline (writer/reader)
 //   uuv/depth_goal         uuv::msg::DepthGoal      command_state  none
 //   uuv/goal_status        uuv::msg::GoalStatus     command_state  none
-//   uuv/depth_setpoint     uuv::msg::DepthSetpoint  periodic       25 ms / 25 ms
+//   uuv/depth_plan         uuv::msg::DepthPlan      plan           none (liveliness 1 s)
+//   uuv/depth_setpoint     uuv::msg::DepthSetpoint  periodic       25 ms / none (observation)
 //   uuv/vehicle_state      uuv::msg::VehicleState   periodic       25 ms / 25 ms
 //   uuv/thrust_command     uuv::msg::ThrustCommand  periodic       25 ms / 25 ms
 //   uuv/thruster_status    uuv::msg::ThrusterStatus status         250 ms / 250 ms
@@ -17,6 +18,7 @@
 #pragma once
 
 #include <uuv/msg/DepthGoalPubSubTypes.h>
+#include <uuv/msg/DepthPlanPubSubTypes.h>
 #include <uuv/msg/DepthSetpointPubSubTypes.h>
 #include <uuv/msg/GoalStatusPubSubTypes.h>
 #include <uuv/msg/ThrustCommandPubSubTypes.h>
@@ -35,6 +37,7 @@ enum class QosClass {
   kPeriodicLockstep,  ///< same topics in lockstep simulation: RELIABLE, deadline 1 s (stall)
   kCommandState,      ///< goals, goal status: RELIABLE, TRANSIENT_LOCAL, no deadline
   kStatus,            ///< thruster status: RELIABLE, TRANSIENT_LOCAL, deadline 250 ms
+  kPlan,              ///< depth plan: RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1, liveliness 1 s
 };
 
 enum class Role { kWriter, kReader };
@@ -55,6 +58,8 @@ constexpr std::string_view qos_class_name(QosClass c) {
       return "command_state";
     case QosClass::kStatus:
       return "status";
+    case QosClass::kPlan:
+      return "plan";
   }
   return "periodic";
 }
@@ -82,6 +87,7 @@ struct TopicTraits;  // undefined for types that are not topics
 
 UUV_DDS_TOPIC(DepthGoal, "uuv/depth_goal", QosClass::kCommandState)
 UUV_DDS_TOPIC(GoalStatus, "uuv/goal_status", QosClass::kCommandState)
+UUV_DDS_TOPIC(DepthPlan, "uuv/depth_plan", QosClass::kPlan)
 UUV_DDS_TOPIC(DepthSetpoint, "uuv/depth_setpoint", QosClass::kPeriodic)
 UUV_DDS_TOPIC(VehicleState, "uuv/vehicle_state", QosClass::kPeriodic)
 UUV_DDS_TOPIC(ThrustCommand, "uuv/thrust_command", QosClass::kPeriodic)
@@ -101,8 +107,8 @@ constexpr TopicInfo topic_info() {
   return {TopicTraits<T>::kName, TopicTraits<T>::kTypeName, TopicTraits<T>::kQos};
 }
 
-inline constexpr std::array<TopicInfo, 6> kAllTopics = {
-    topic_info<msg::DepthGoal>(),     topic_info<msg::GoalStatus>(),
+inline constexpr std::array<TopicInfo, 7> kAllTopics = {
+    topic_info<msg::DepthGoal>(),     topic_info<msg::GoalStatus>(),    topic_info<msg::DepthPlan>(),
     topic_info<msg::DepthSetpoint>(), topic_info<msg::VehicleState>(),
     topic_info<msg::ThrustCommand>(), topic_info<msg::ThrusterStatus>(),
 };
