@@ -11,7 +11,7 @@ records what happened, and per trial the figures are taken from that recording:
 
   failsafe_ms   fault -> the failsafe the README promises for that process, on DDS data:
                   controller          simulator/driver neutral thrust (uuv/thruster_status.neutral)
-                  trajectory_generator  controller FAILSAFE_NO_SETPOINT (hold)
+                  trajectory_generator  controller HOLD (the plan flown to its end)
                   plant_simulator, depth_sensor  controller FAILSAFE_NO_STATE
                   mission_planner     kill: the launch stops (stop_when); stop: none needed
                   recorder            none needed (the dive does not depend on it)
@@ -220,12 +220,12 @@ def analyse(trial, data):
     if p == "controller":
         fs = first(sts, tf, lambda r: e2e.truthy(r["neutral"]))
     elif p == "trajectory_generator":
-        fs = first(cmds, tf, lambda r: r["mode"] == "FAILSAFE_NO_SETPOINT")
+        fs = first(cmds, tf, lambda r: r["mode"] == "HOLD")
     elif p in ("plant_simulator", "depth_sensor"):
         fs = first(cmds, tf, lambda r: r["mode"] == "FAILSAFE_NO_STATE")
     if p in ("mission_planner", "plant_simulator") and trial["fault"] == "kill":
         fs = trial.get("t_launch_end_ns")  # the launch stops: stop_when / a required service died
-    trial["failsafe"] = {"controller": "neutral thrust", "trajectory_generator": "FAILSAFE_NO_SETPOINT (hold)",
+    trial["failsafe"] = {"controller": "neutral thrust", "trajectory_generator": "HOLD (the plan flown to its end)",
                          "plant_simulator": "launch stops (required)" if trial["fault"] == "kill" else "FAILSAFE_NO_STATE",
                          "depth_sensor": "FAILSAFE_NO_STATE",
                          "mission_planner": "launch stops" if trial["fault"] == "kill" else "none needed",
@@ -234,7 +234,7 @@ def analyse(trial, data):
     # Recovery: commands in a tracking mode and thrust applied again, after the restart/resume.
     rec = None
     if p in ("controller", "trajectory_generator", "plant_simulator", "depth_sensor"):
-        c = first(cmds, tr, lambda r: r["mode"] in ("TRACKING", "HOLD"))
+        c = first(cmds, tr, lambda r: r["mode"] == "TRACKING")
         s = first(sts, c or tr, lambda r: not e2e.truthy(r["neutral"]))
         rec = max(c, s) if c and s else None
     elif p == "thruster_driver":

@@ -358,8 +358,10 @@
         or a standby, has the active plan at once; a newer decision supersedes the older
         one (each sample carries the plan it continues from).
       * No deadline: a plan is not periodic. A dead generator is noticed by liveliness:
-        AUTOMATIC, lease 1 s (the writer's participant asserts it every 0.5 s); the
-        controller then finishes the active plan and holds its end depth.
+        AUTOMATIC, lease 1 s (the writer's participant asserts it every 0.5 s), or by the
+        participant lease (3 s) when Fast DDS 2.9 lets the participant's other alive writers
+        mask the dead one; the controller then flies the active plan to its end and holds
+        its end depth (HOLD).
       * Heartbeat 20 ms and an immediate NACK answer: a lost plan fragment is repaired within
         one or two control periods.
     -->

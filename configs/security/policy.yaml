@@ -59,9 +59,10 @@ services:
   thruster_driver:
     publish: [uuv/thruster_status]
     subscribe: [uuv/thrust_command]
+  # (its serial backend predicts the depth between pressure samples from the thrust applied).
   depth_sensor:
     publish: [uuv/vehicle_state]
-    subscribe: []
+    subscribe: [uuv/thrust_command, uuv/thruster_status]
   # The recorder only listens.
   recorder:
     publish: []

@@ -5,12 +5,15 @@
 //
 // A thin shell over uuv::stack::ControllerCore (protocol: services/README.md):
 //  - every state passes its uuv::guard first (on the stack clock) and every plan its layout
-//    check (dds::plan_from_msg); a rejected one is dropped (rejected_inputs, logged rate
-//    limited) and refreshes no watchdog;
+//    check (dds::plan_from_msg: "malformed"), the vehicle's envelope (guard::check_plan) and
+//    a decision time no later than the stack clock's future bound ("future");
+//    a rejected one is dropped (rejected_inputs, logged rate limited) and refreshes no
+//    watchdog;
 //  - each answered state gets the plan evaluated at the state's own stamp; with the command
 //    goes the reference it tracked (uuv/depth_setpoint, an observation: stamp = the state's);
-//  - realtime: answers only the NEWEST state, never waits; --dispatch listener (default) in
-//    the state reader's DDS listener, loop: in the main thread;
+//  - realtime: answers only the NEWEST state, and only one newer than the state answered last,
+//    never waits; --dispatch listener (default) in the state reader's DDS listener, loop: in
+//    the main thread;
 //  - lockstep: answers EVERY state in order, each once the generator's watermark
 //    (DepthPlan.final_through_ns) has reached its stamp, so the answer never depends on when
 //    a plan arrived. Nothing decides on the wall clock: the stall detector only warns every
@@ -67,8 +70,10 @@ class Controller : service::ServiceBase {
         ctl_(ctx.vehicle, generator_loss(a)),
         no_state_(ctx.deadline_ns()),
         stale_after_ns_(service::time_rules(ctx).max_age_ns),
+        max_future_ns_(service::time_rules(ctx).max_future_ns),
         stall_(stack::from_s(a.stall_warn_s), stack::from_s(a.stall_timeout_s)),
-        state_in_(service::state_input(ctx)) {
+        state_in_(service::state_input(ctx)),
+        envelope_(guard::Envelope::from_vehicle(ctx.vehicle)) {
     meta_.reserve(512);  // > the readers' max_samples: no reallocation
     state_buf_.reserve(512);
     plan_buf_.reserve(8);
@@ -157,10 +162,22 @@ class Controller : service::ServiceBase {
     for (const auto& m : plan_buf_) {
       if (m.vehicle_id() != me_) continue;
       stack::PlanMessage p;
-      const std::string why = dds::plan_from_msg(m, p);
+      std::string why = dds::plan_from_msg(m, p);
+      guard::Reason reason = guard::Reason::kNonFinite;  // a layout the wire cannot carry: malformed
+      if (why.empty()) {
+        if (const char* outside = guard::check_plan(envelope_, p)) {
+          why = outside;
+          reason = guard::Reason::kEnvelope;
+        } else if (p.decided_at_ns > clock_.now() + max_future_ns_) {
+          // A decision "made" at a state still to come would pin the reference: every real
+          // decision made before it would then count as older.
+          why = "decided_at_ns is in the future of the stack clock";
+          reason = guard::Reason::kFuture;
+        }
+      }
       if (!why.empty()) {
-        ++plans_rejected_;
-        if (plan_reject_log_.should_log(guard::Reason::kEnvelope, mono_ns()))
+        ++plans_rejected_[static_cast<std::size_t>(reason)];
+        if (plan_reject_log_.should_log(reason, mono_ns()))
           ctx_.log->warn("uuv/depth_plan: rejected plan {} (seq {}): {}", m.plan_id(), m.seq(), why);
         continue;
       }
@@ -198,6 +215,16 @@ class Controller : service::ServiceBase {
       clock_.on_state(s.stamp_ns);
       if (clock_.lockstep()) {
         pending_.push_back(s);
+        continue;
+      }
+      // Realtime: a state no newer than the one answered last (a second, valid writer of the
+      // same vehicle) is history: answering it would send the reference back in time.
+      if (answered_ > 0 && s.stamp_ns <= last_state_stamp_ns_) {
+        ++older_;
+        continue;
+      }
+      if (newest && newest->stamp_ns >= s.stamp_ns) {
+        ++older_;
         continue;
       }
       if (newest) ++skipped_;
@@ -296,6 +323,7 @@ class Controller : service::ServiceBase {
     rep["states"] = states_n_;
     rep["answered"] = answered_;
     rep["skipped"] = skipped_;
+    rep["older_than_answered"] = older_;
     rep["state0_resent"] = resent_;  // lockstep: the answer to state 0 sent again
     rep["commands"] = commands_n_;
     rep["setpoints"] = sp_seq_;
@@ -316,7 +344,9 @@ class Controller : service::ServiceBase {
     rep.deadline_misses(missed_offered_ + missed_requested_);
     state_in_.report(rep);
     rep.input("uuv/depth_plan");
-    rep.rejected("uuv/depth_plan", "layout", plans_rejected_);
+    rep.rejected("uuv/depth_plan", "malformed", plans_rejected_[static_cast<std::size_t>(guard::Reason::kNonFinite)]);
+    for (const auto r : {guard::Reason::kEnvelope, guard::Reason::kFuture})
+      rep.rejected("uuv/depth_plan", guard::to_string(r), plans_rejected_[static_cast<std::size_t>(r)]);
     rep.write(ctx_.report_file, *ctx_.log);
   }
 
@@ -325,8 +355,10 @@ class Controller : service::ServiceBase {
   stack::ControllerCore ctl_;
   stack::StateTimeout no_state_;
   Nanos stale_after_ns_;
+  Nanos max_future_ns_;
   service::StallDetector stall_;
   service::StateInput state_in_;
+  guard::Envelope envelope_;
   guard::RejectLog plan_reject_log_{1'000'000'000};
   std::atomic<int> plan_writers_matched_{0};
   std::atomic<int> plan_writers_alive_{0};
@@ -347,9 +379,10 @@ class Controller : service::ServiceBase {
   std::uint64_t states_n_ = 0;
   std::uint64_t answered_ = 0;
   std::uint64_t skipped_ = 0;
+  std::uint64_t older_ = 0;
   std::uint64_t commands_n_ = 0;
   std::uint64_t plans_n_ = 0;
-  std::uint64_t plans_rejected_ = 0;
+  std::array<std::uint64_t, guard::kReasonCount> plans_rejected_{};
   std::uint64_t generator_lost_n_ = 0;
   std::uint64_t silent_no_state_ = 0;
   std::uint64_t plan_waits_ = 0;

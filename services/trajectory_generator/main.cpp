@@ -13,7 +13,8 @@
 //    when it decides one, and the controller evaluates it at every state;
 //  - when a plan starts: realtime, a plan from the reference starts one period after the
 //    state it was decided at (so the next state is answered with it), one from the state at
-//    that state; lockstep, every plan starts kDecisionLeadPeriods after its state, and the
+//    that state; lockstep, the first plan starts at its state (the loop waits there for it)
+//    and every later one kDecisionLeadPeriods after its state, and the
 //    generator republishes its plan with the watermark final_through_ns = latest state +
 //    that lead every half lead, so the controller waits only when a decision for its state
 //    could still come. A goal decided by the planner at state time t (its stamp) is decided
@@ -101,8 +102,11 @@ class Generator : service::ServiceBase {
     o.replan_threshold_m = a.replan_threshold_m;
     o.reference_start_m = a.reference_start_m;
     if (ctx.lockstep()) {
-      o.reference_start_delay_ns = kDecisionLeadPeriods * ctx.period_ns;
-      o.state_start_delay_ns = kDecisionLeadPeriods * ctx.period_ns;
+      // The first decision: no watermark precedes it (the loop waits at its state), so it
+      // starts at its own state, as uuv_design simulate does; publish_plan() then moves every
+      // later decision the lead ahead.
+      o.reference_start_delay_ns = 0;
+      o.state_start_delay_ns = 0;
     } else {
       o.reference_start_delay_ns = ctx.period_ns;
       o.state_start_delay_ns = 0;
@@ -193,6 +197,10 @@ class Generator : service::ServiceBase {
     if (!plans_.write(plan_msg_)) service::write_failed(ctx_, "uuv/depth_plan");
     published_plan_id_ = gen_.plan_id();
     published_watermark_ = watermark;
+    if (clock_.lockstep() && plan_seq_ == 1) {
+      const stack::Nanos lead = kDecisionLeadPeriods * ctx_.period_ns;
+      gen_.set_start_delays(lead, lead);
+    }
     if (decided) ++n_.plans;
   }
 

@@ -316,12 +316,18 @@ def demo_mission_realtime(args, tmp):
     the vehicle the services run SCHED_FIFO (--rt-priority, configs/launch/vehicle.yaml), and
     so they do here when the test may (root / CAP_SYS_NICE; else each service warns and the
     bound can fail on a machine whose cores are busy: measured 39-64 mm at load 7 with
-    normal scheduling, 0.8-4.2 mm with SCHED_FIFO at load 9)."""
+    normal scheduling, 0.8-4.2 mm with SCHED_FIFO at load 9).
+
+    The first state of every plan is answered with that plan: the reference the controller
+    tracked at the first state stamped at or after a plan's start (uuv/depth_setpoint, the
+    controller's observation) belongs to that plan's goal (no period lost at a plan start)."""
     launch = os.path.join(args.repo, "configs/missions/demo.yaml")
     s = Stack(args, tmp)
     report = os.path.join(tmp, "mission.json")
     rt = 20
+    rec = Recording(s, topics=["uuv/goal_status", "uuv/depth_setpoint"])
     try:
+        rec.start()
         s.start("plant_simulator", "uuv_plant_simulator", rt_priority=rt)
         s.start("thruster_driver", "uuv_thruster_driver", ["--arm", "--arm-delay", "0.2"], rt_priority=rt)
         s.start("controller", "uuv_controller", rt_priority=rt)
@@ -329,8 +335,21 @@ def demo_mission_realtime(args, tmp):
         s.start("mission_planner", "uuv_mission_planner", ["--mission", launch, "--report", report], rt_priority=rt)
         rc = s.wait("mission_planner", 180)
         check(rc == 0, f"demo mission completed (exit {rc})\n{s.tail('mission_planner')}")
+        rec.stop()
     finally:
         s.stop_all()
+    starts = sorted({(int(round(float(r["plan_start_s"]) * 1e9)), int(r["goal_id"]))
+                     for r in rec.rows("uuv/goal_status")
+                     if r["state"] == "ACCEPTED" or (r["state"] == "ACTIVE" and r["reason"])})
+    sps = sorted((int(r["stamp_ns"]), int(r["goal_id"])) for r in rec.rows("uuv/depth_setpoint"))
+    lost = []
+    for start_ns, goal in starts:
+        first = next(((t, g) for t, g in sps if t >= start_ns - 1000), None)
+        if first is None or first[1] != goal:
+            lost.append((goal, start_ns, first))
+    print(f"  plan starts: {len(starts)}, answered with another plan at their first state: {len(lost)} {lost}")
+    check(len(starts) >= 4, f"{len(starts)} plan starts recorded (the demo mission's 4 legs at least)")
+    check(not lost, f"the first state of every plan answered with that plan ({len(lost)} periods lost)")
     with open(report) as f:
         rep = json.load(f)
     for i, leg in enumerate(rep["legs"]):
@@ -393,8 +412,10 @@ def kill_controller(args, tmp):
 
 @case
 def kill_generator(args, tmp):
-    """kill -9 of the generator: the controller holds depth (FAILSAFE_NO_SETPOINT); after a
-    restart the generator picks up the active goal and the mission completes."""
+    """kill -9 of the generator mid-descent: the controller notices it by the plan writer's
+    liveliness (1 s lease) and goes HOLD: it flies the active plan to its end and holds its end
+    depth (12 m); after a restart the generator picks up the active goal and the mission
+    completes."""
     s = Stack(args, tmp)
     m = mission(tmp, [{"depth": 12.0, "mode": "time-optimal", "hold": 1.0, "timeout": 60}])
     driver_csv = os.path.join(tmp, "driver.csv")
@@ -411,7 +432,12 @@ def kill_generator(args, tmp):
                                "vehicle mid-descent (>= 4 m)")
         check(deepest(states) >= 4.0, f"vehicle is mid-descent (recorded state at {deepest(states):.2f} m >= 4 m)")
         t_kill = s.kill("trajectory_generator")
-        time.sleep(5.0)
+        # HOLD flies the plan on to 12 m: wait for the vehicle to get there, then hold 2 s.
+        def at_goal(rs):
+            late = [float(r["depth_m"]) for r in rs if int(r["log_time_ns"]) > t_kill]
+            return bool(late) and abs(late[-1] - 12.0) <= 0.01
+        rec.wait_rows("uuv/vehicle_state", at_goal, 60, "vehicle at 12 m while the generator is down")
+        time.sleep(2.0)
         t_restart = time.time_ns()
         s.start("trajectory_generator", "uuv_trajectory_generator")
         rc = s.wait("mission_planner", 120)
@@ -421,23 +447,29 @@ def kill_generator(args, tmp):
         s.stop_all()
     states = rec.rows("uuv/vehicle_state")
     window = [float(r["depth_m"]) for r in states
-              if t_kill + 4_000_000_000 <= int(r["log_time_ns"]) <= t_kill + 5_000_000_000]
-    check(len(window) >= 50, f"{len(window)} recorded states 4-5 s after the kill")
+              if t_restart - 1_500_000_000 <= int(r["log_time_ns"]) <= t_restart - 500_000_000]
+    check(len(window) >= 50, f"{len(window)} recorded states in the second before the restart")
     z1, z2 = (window[0], window[-1]) if window else (None, None)
     drift = max(window) - min(window) if window else float("nan")
     check(window and drift < 0.02,
           f"holding depth while the generator is down ({z1} m -> {z2} m, spread {drift * 1e3:.1f} mm in 1 s)")
+    check(window and abs(window[-1] - 12.0) <= 0.05,
+          f"the active plan was flown to its end while the generator was down (z = {z2} m, goal 12 m)")
     cmds = rec.rows("uuv/thrust_command")
     before_kill = [r["mode"] for r in cmds if int(r["log_time_ns"]) <= t_kill]
     check(before_kill and before_kill[-1] == "TRACKING", f"the controller was tracking at the kill "
                                                          f"(last recorded mode {before_kill[-1:]})")
     down = [r for r in cmds if t_kill < int(r["log_time_ns"]) <= t_restart]
-    fs = next((r for r in down if r["mode"] == "FAILSAFE_NO_SETPOINT"), None)
-    check(fs is not None, "the controller's commands went TRACKING -> FAILSAFE_NO_SETPOINT after the kill")
+    fs = next((r for r in down if r["mode"] == "HOLD"), None)
+    check(fs is not None, "the controller's commands went TRACKING -> HOLD after the kill")
     if fs is not None:
-        print(f"  first FAILSAFE_NO_SETPOINT command {(int(fs['log_time_ns']) - t_kill) / 1e6:.0f} ms after the kill")
-    check(down and down[-1]["mode"] == "FAILSAFE_NO_SETPOINT",
-          f"still FAILSAFE_NO_SETPOINT when the generator restarts ({down[-1]['mode'] if down else 'no command'})")
+        late_ms = (int(fs["log_time_ns"]) - t_kill) / 1e6
+        print(f"  first HOLD command {late_ms:.0f} ms after the kill")
+        # The plan writer's lease is 1 s, but Fast DDS 2.9 lets the other alive writers of the
+        # dead generator's participant mask it until the participant lease (3 s) expires.
+        check(late_ms <= 4500, f"HOLD within 4.5 s of the kill ({late_ms:.0f} ms)")
+    check(down and down[-1]["mode"] == "HOLD",
+          f"still HOLD when the generator restarts ({down[-1]['mode'] if down else 'no command'})")
     back = [r for r in after(cmds, t_restart) if r["mode"] == "TRACKING"]
     check(len(back) > 0, f"TRACKING again after the generator restart ({len(back)} commands)")
 

@@ -5,7 +5,9 @@ The realtime stack (plant simulator, controller, trajectory generator, mission p
 two-leg mission) flies a descent while uuv_inject, a second writer with the vehicle's id,
 interleaves NaN, +-inf, +-1e9, 1e308, -5000 m, out-of-envelope values, stale / future /
 time-travelling stamps, replayed seqs and plausible-but-wrong depths into uuv/vehicle_state,
-uuv/thrust_command and uuv/depth_setpoint. Asserted on DATA:
+uuv/thrust_command, uuv/depth_setpoint (the controller's observation, read by the planner) and
+uuv/depth_plan (corrupted copies of the real decision: non-finite or out-of-envelope arcs and
+targets, decision times still to come). Asserted on DATA:
   - every thrust command of the real controller (seen by the injector's reader: samples of
     other writers) is finite and within thrust.limits,
   - every goal of the mission reaches REACHED (GoalStatus seen on the wire) and never
@@ -38,7 +40,8 @@ def case(fn):
     return fn
 
 
-TOPIC = {"state": "uuv/vehicle_state", "command": "uuv/thrust_command", "setpoint": "uuv/depth_setpoint"}
+TOPIC = {"state": "uuv/vehicle_state", "command": "uuv/thrust_command", "setpoint": "uuv/depth_setpoint",
+         "plan": "uuv/depth_plan"}
 
 
 def load(path, what):
@@ -90,7 +93,7 @@ def inject_bad_inputs(args, tmp):
         s.start("trajectory_generator", "uuv_trajectory_generator", ["--report", rep_path["trajectory_generator"]])
         s.start("mission_planner", "uuv_mission_planner", ["--mission", m, "--report", rep_path["mission_planner"]])
         # The injector waits for the real stream of each topic, then injects until stopped.
-        start_injector(s, args, tmp, rep_path["inject"], ["state", "command", "setpoint"], 300, 20, seed)
+        start_injector(s, args, tmp, rep_path["inject"], ["state", "command", "setpoint", "plan"], 300, 20, seed)
         rc = s.wait("mission_planner", 240)
         s.kill("inject", signal.SIGTERM)  # writes its report
         check(rc == 0, f"mission completed (exit {rc})\n{s.tail('mission_planner')}")
@@ -98,7 +101,7 @@ def inject_bad_inputs(args, tmp):
         s.stop_all()
     inj = load(rep_path["inject"], "injector report")
     sent = inj["sent"]
-    for t in ("state", "command", "setpoint"):
+    for t in ("state", "command", "setpoint", "plan"):
         print(f"  injected on {TOPIC[t]}: {json.dumps(sent.get(t, {}), sort_keys=True)}")
         check(sent.get(t, {}).get("total", 0) >= 50, f"injector sent {sent.get(t, {}).get('total', 0)} samples on {TOPIC[t]}")
     # 1. Every command of the real controller finite and within the thrust limits.
@@ -144,7 +147,8 @@ def inject_bad_inputs(args, tmp):
     expect = [
         ("trajectory_generator", gen, "state", ("non_finite", "envelope", "sequence", "stale", "future", "innovation")),
         ("controller", ctl, "state", ("non_finite", "envelope", "sequence", "stale", "future", "innovation")),
-        ("controller", ctl, "setpoint", ("non_finite", "envelope", "sequence", "stale", "future")),
+        ("mission_planner", mp, "setpoint", ("non_finite", "envelope", "sequence", "stale", "future")),
+        ("controller", ctl, "plan", ("malformed", "envelope", "future")),
     ]
     # uuv/thrust_command is EXCLUSIVE (issue 10): the weaker injector is ignored by DDS before the
     # simulator's command guard (which tests/guard covers reason by reason). Only the owner's

@@ -19,17 +19,17 @@ Cases
 
 Both cases: a 10 m descent; mid-leg the link is cut (`ip link set <veth> down` in the vehicle
 namespace) for 6 s (longer than the 3 s participant lease, so the peers are really dropped and
-must be rediscovered). With the generator on the topside the setpoints stop and the
-controller, still fed with states by the simulator next to it, enters FAILSAFE_NO_SETPOINT:
-it brakes to rest and holds depth. Checked on data (a recorder in the vehicle namespace,
-uuv_bag record of uuv/thrust_command; the simulator's --trace; the driver's --output): the
-controller's commands go TRACKING -> FAILSAFE_NO_SETPOINT within two deadline periods of the
-cut (deadline = --deadline-periods 10 at 100 Hz = 100 ms, so the bound is 200 ms, measured
-between the command's DDS source time stamp and the wall time just before the `ip link`
-command), no FAILSAFE_NO_STATE while cut (except inside a stall of the simulator process
+must be rediscovered). With the generator on the topside its plan writer loses its
+liveliness (lease 1 s) and the controller, still fed with states by the simulator next to it,
+goes HOLD: it flies the active plan to its end and holds its end depth. Checked on data (a
+recorder in the vehicle namespace, uuv_bag record of uuv/thrust_command; the simulator's
+--trace; the driver's --output): the controller's commands go TRACKING -> HOLD within 4.5 s of
+the cut (the participant lease of 3 s: Fast DDS 2.9 lets the other alive writers of a
+participant mask its dead plan writer until then, measured between the command's DDS source time stamp and
+the wall time just before the `ip link` command), no FAILSAFE_NO_STATE while cut (except inside a stall of the simulator process
 itself: consecutive states stamped a deadline apart at the source, which a loaded host
-causes before, during and after a cut alike), the simulated depth stays constant (within 2 cm
-over 2 s) while the link is down, the driver stays active (not neutral), and after
+causes before, during and after a cut alike), the simulated vehicle flies on towards 10 m
+(never back up, never past it) while the link is down, the driver stays active (not neutral), and after
 `ip link set <veth> up` the commands are TRACKING again and the mission completes.
 
 Requires root and `ip netns` (iproute2); otherwise exits 77 (ctest SKIP_RETURN_CODE). Every
@@ -252,8 +252,10 @@ def run_case(args, tmp, discovery_server):
         net.link(True)
         print(f"  link restored after {t_restore - t_cut:.1f} s")
         check(all(alive.values()), f"every service survived the cut: {alive}")
-        check(z1 is not None and z2 is not None and abs(z2 - z1) < 0.02,
-              f"vehicle holds depth while the link is down (simulator z {z1:.3f} m -> {z2:.3f} m in 2 s)")
+        # HOLD flies the active (energy-saving) plan on: still descending, never past 10 m.
+        check(z1 is not None and z2 is not None and z1 - 0.02 <= z2 <= 10.05,
+              f"vehicle flies the active plan on towards 10 m while the link is down (simulator z "
+              f"{z1:.3f} m -> {z2:.3f} m in 2 s)")
         rc = s.wait("mission_planner", 150)
         check(rc == 0, f"mission completed after the link came back (exit {rc})\n{s.tail('mission_planner')}")
     finally:
@@ -274,13 +276,15 @@ def run_case(args, tmp, discovery_server):
     check(bool(before) and before[-1]["mode"] == "TRACKING",
           f"TRACKING up to the cut (last command before it: {before[-1]['mode'] if before else 'none'})")
     cut = [r for r in cmds if t_cut_ns <= src(r) <= t_restore_ns]
-    fs = next((r for r in cut if r["mode"] == "FAILSAFE_NO_SETPOINT"), None)
-    check(fs is not None, "the controller's commands went TRACKING -> FAILSAFE_NO_SETPOINT after the cut")
+    fs = next((r for r in cut if r["mode"] == "HOLD"), None)
+    check(fs is not None, "the controller's commands went TRACKING -> HOLD after the cut (the generator's plan "
+                          "writer lost its liveliness)")
     if fs is not None:
         dt = (src(fs) - t_cut_ns) / 1e9
-        check(dt <= 2 * deadline_s,
-              f"first FAILSAFE_NO_SETPOINT command {dt * 1e3:.0f} ms after the cut (two deadline periods = "
-              f"{2 * deadline_s * 1e3:.0f} ms; DDS source time stamps of the recorded commands)")
+        # The plan writer's liveliness lease is 1 s, but Fast DDS 2.9 lets the other alive
+        # writers of the generator's participant mask it until the participant lease (3 s).
+        check(dt <= 4.5, f"first HOLD command {dt * 1e3:.0f} ms after the cut (participant lease 3 s; DDS "
+                         "source time stamps of the recorded commands)")
     # FAILSAFE_NO_STATE is the controller's correct answer when the simulator itself produced
     # no state for a deadline: on a loaded host its process can stall (measured under a
     # parallel build: consecutive states k, k+1 stamped 180-200 ms apart, before, during and

@@ -66,7 +66,11 @@ const std::vector<std::string> kAllKinds = {"nan", "inf", "ninf", "big", "huge",
 // Kinds that are not sent on a topic by default: a plausible-but-wrong command or setpoint
 // cannot be told from a real one by an input guard (it would need ownership of the topic), so
 // "jump" is a state-only kind (the innovation gate).
+// A plan is a decision, not a stream: seq and stamp rules do not apply to it, so it gets the
+// value kinds, "future" (a decision time still to come) and "echo".
 bool applies(const std::string& topic, const std::string& kind) {
+  if (topic == "plan")
+    return kind != "jump" && kind != "stale" && kind != "time_travel" && kind != "replay";
   return !(kind == "jump" && topic != "state");
 }
 
@@ -115,7 +119,7 @@ struct Watch {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"uuv_inject: hostile second writer of vehicle_state / thrust_command / depth_setpoint"};
+  CLI::App app{"uuv_inject: hostile second writer of vehicle_state / thrust_command / depth_setpoint / depth_plan"};
   std::uint32_t domain = 0;
   std::string vehicle_id = "e2e-1", vehicle_file, profiles, report_path, topics_s = "state,command,setpoint";
   std::string kinds_s;
@@ -128,7 +132,7 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed");
   app.add_option("--rate", rate_hz, "injected samples per second PER TOPIC")->check(CLI::Range(0.1, 1000.0));
   app.add_option("--duration", duration_s, "seconds of injection after the first real sample")->check(CLI::Range(0.0, 1e6));
-  app.add_option("--topics", topics_s, "comma list of: state, command, setpoint");
+  app.add_option("--topics", topics_s, "comma list of: state, command, setpoint, plan");
   app.add_option("--kinds", kinds_s, "comma list of kinds (default: all that apply to a topic)");
   app.add_option("--wait-real", wait_real_s, "seconds to wait for the real stream before injecting");
   app.add_option("--deadline", deadline_s, "offered deadline of the writers [s] (<= any reader's)");
@@ -137,8 +141,8 @@ int main(int argc, char** argv) {
 
   const std::vector<std::string> topics = split(topics_s);
   for (const auto& t : topics) {
-    if (t != "state" && t != "command" && t != "setpoint") {
-      std::cerr << "uuv_inject: --topics: unknown topic '" << t << "' (state, command, setpoint)\n";
+    if (t != "state" && t != "command" && t != "setpoint" && t != "plan") {
+      std::cerr << "uuv_inject: --topics: unknown topic '" << t << "' (state, command, setpoint, plan)\n";
       return 1;
     }
   }
@@ -178,6 +182,7 @@ int main(int argc, char** argv) {
   udds::Publisher<msg::VehicleState> pub_state(*part, wo);
   udds::Publisher<msg::ThrustCommand> pub_cmd(*part, wo);
   udds::Publisher<msg::DepthSetpoint> pub_sp(*part, wo);
+  udds::Publisher<msg::DepthPlan> pub_plan(*part);
   // A second writer per topic sends only the "stale" kind: a writer with an accepted history
   // (the echoes above) would see its old stamps rejected as time travel (sequence) first.
   udds::Publisher<msg::VehicleState> pub_state_old(*part, wo);
@@ -186,6 +191,7 @@ int main(int argc, char** argv) {
   Watch<msg::VehicleState> w_state(*part);
   Watch<msg::ThrustCommand> w_cmd(*part);
   Watch<msg::DepthSetpoint> w_sp(*part);
+  Watch<msg::DepthPlan> w_plan(*part);
   Watch<msg::GoalStatus> w_status(*part);
 
   // What the real stream did.
@@ -199,6 +205,7 @@ int main(int argc, char** argv) {
   auto poll_all = [&]() {
     w_state.poll(self, vehicle_id, [](const msg::VehicleState&) {});
     w_sp.poll(self, vehicle_id, [](const msg::DepthSetpoint&) {});
+    w_plan.poll(self, vehicle_id, [](const msg::DepthPlan&) {});
     w_cmd.poll(self, vehicle_id, [&](const msg::ThrustCommand& m) {
       ++cs.count;
       ++command_modes[stack::to_string(udds::from_msg(m.mode()))];
@@ -225,6 +232,7 @@ int main(int argc, char** argv) {
       if (t == "state" && !w_state.latest) return false;
       if (t == "command" && !w_cmd.latest) return false;
       if (t == "setpoint" && !w_sp.latest) return false;
+      if (t == "plan" && !w_plan.latest) return false;
     }
     return true;
   };
@@ -332,6 +340,27 @@ int main(int argc, char** argv) {
         if (auto bad = bad_value(kind, hi, sign())) c.heave_force_n = *bad;
         if (kind == "echo") own_stamp[topic] = std::max(own_stamp[topic], c.stamp_ns);
         ok = (kind == "stale" ? pub_cmd_old : pub_cmd).write(udds::to_msg(c, vehicle_id));
+      } else if (topic == "plan") {
+        msg::DepthPlan p = *w_plan.latest;  // the real decision, corrupted in one value
+        p.seq(++own_seq[topic]);
+        msg::PlanPiece& piece = p.pieces().back();
+        msg::PlanArc& arc = piece.arcs()[static_cast<std::size_t>(U(rng) * static_cast<double>(piece.arcs().size())) %
+                                         piece.arcs().size()];
+        const double hi = std::max(std::fabs(v.limits.low_n), std::fabs(v.limits.high_n));
+        if (kind == "over") {
+          arc.thrust_n(sign() * hi * uniform(1.01, 3.0));
+        } else if (kind == "deep") {
+          piece.target_depth_m(-5000.0);
+        } else if (auto bad = bad_value(kind, 0.0, 0.0)) {
+          if (U(rng) < 0.5) {
+            arc.z_start_m(*bad);
+          } else {
+            arc.thrust_n(*bad);
+          }
+        } else if (kind == "future") {
+          p.decided_at_ns(p.decided_at_ns() + static_cast<Nanos>(uniform(1.0, 1e6) * 1e9));
+        }
+        ok = pub_plan.write(p);
       } else {
         stack::SetpointSample p = udds::from_msg(*w_sp.latest);
         const Nanos ahead = p.stamp_ns - now;  // keep the real lead for the valid kinds
@@ -381,9 +410,10 @@ int main(int argc, char** argv) {
   }
   rep["sent"] = js;
   rep["topic_names"] = {{"state", "uuv/vehicle_state"}, {"command", "uuv/thrust_command"},
-                        {"setpoint", "uuv/depth_setpoint"}};
+                        {"setpoint", "uuv/depth_setpoint"}, {"plan", "uuv/depth_plan"}};
   rep["observed"]["vehicle_state"] = w_state.count;
   rep["observed"]["depth_setpoint"] = w_sp.count;
+  rep["observed"]["depth_plan"] = w_plan.count;
   rep["observed"]["thrust_command"] = {{"count", cs.count}, {"non_finite", cs.non_finite},
                                        {"out_of_limits", cs.out_of_limits},
                                        {"min_n", cs.count > cs.non_finite ? nlohmann::json(cs.min) : nlohmann::json()},

@@ -303,4 +303,21 @@ std::uint64_t RejectLog::suppressed(Reason r) const noexcept {
   return i < kReasonCount ? shown_[i] : 0;
 }
 
+const char* check_plan(const Envelope& env, const stack::PlanMessage& p) noexcept {
+  for (int i = 0; i < p.piece_count; ++i) {
+    const core::DepthPlan& plan = p.pieces[static_cast<std::size_t>(i)].plan;
+    const double target = plan.target();
+    if (target < env.min_depth_m || target > env.max_depth_m) return "pieces[].target_depth_m outside the depth envelope";
+    for (int j = 0; j < plan.segment_count(); ++j) {
+      const core::Arc& a = plan.segment(j);
+      if (a.z_start_m < env.min_depth_m || a.z_start_m > env.max_depth_m)
+        return "pieces[].arcs[].z_start_m outside the depth envelope";
+      const double low = env.force_low_n - Envelope::kForceTolerance * std::max(1.0, std::fabs(env.force_low_n));
+      const double high = env.force_high_n + Envelope::kForceTolerance * std::max(1.0, std::fabs(env.force_high_n));
+      if (a.thrust_n < low || a.thrust_n > high) return "pieces[].arcs[].thrust_n outside thrust.limits";
+    }
+  }
+  return nullptr;
+}
+
 }  // namespace uuv::guard

@@ -30,6 +30,7 @@
 #include <cstdint>
 
 #include "uuv/core/params.hpp"
+#include "uuv/stack/plan.hpp"
 #include "uuv/stack/types.hpp"
 
 namespace uuv::guard {
@@ -205,6 +206,14 @@ class SetpointGuard {
   Counters counters_;
   WriterTable writers_;
 };
+
+/// The envelope of a received plan (uuv/depth_plan, after dds::plan_from_msg checked its
+/// layout): every piece's target and every arc's start depth within [min_depth, max_depth],
+/// every arc's designed thrust within [force_low, force_high] (+ rounding tolerance). A plan
+/// is a decision, not a stream: its sequence and stamps are the stack::Reference's business
+/// (an older decision is ignored there). Returns nullptr when it passes, else static text
+/// naming the field and the rule.
+const char* check_plan(const Envelope& env, const stack::PlanMessage& p) noexcept;
 
 /// thrust_command at the driver / simulator: heave force within [force_low, force_high]
 /// (+ rounding tolerance), s finite, seq/stamp rules.

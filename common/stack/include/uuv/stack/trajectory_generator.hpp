@@ -52,6 +52,13 @@ class TrajectoryGeneratorCore {
     return state_ns + std::min(o_.reference_start_delay_ns, o_.state_start_delay_ns);
   }
 
+  /// Changes when later plans start (lockstep: the first decision, which no watermark
+  /// precedes, starts at its own state; every later one the decision lead after it).
+  void set_start_delays(Nanos reference_ns, Nanos state_ns) {
+    o_.reference_start_delay_ns = reference_ns;
+    o_.state_start_delay_ns = state_ns;
+  }
+
   bool has_plan() const { return active_.has_value(); }
   /// The number of the current decision (0: none yet); it changes with every new plan.
   std::uint32_t plan_id() const { return plan_id_; }
