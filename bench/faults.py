@@ -115,8 +115,13 @@ def launch_yaml(a, tmp, setup, mission, rec_dir):
         sen = os.path.join(a.repo, "configs/vehicle/depth_sensor.yaml")
         add("thruster_driver", f', --backend, log, --driver-config, "{drv}", --arm, --arm-delay, "1.0"')
         add("depth_sensor", f', --backend, file, --csv, "{csv}", --sensor-config, "{sen}"')
+    # The vehicle setup runs the thruster driver, so the launch must say how its domain is
+    # protected: open, as the sim setup, so that both measure recovery on the same transport
+    # (docs/security.md; uuv_launch logs the open-domain WARNING).
+    security = "security: {mode: open}\n" if setup != "sim" else ""
     text = (f"domain_id: {a.domain}\nvehicle_id: faults-1\nvehicle: {veh}\nprofiles: {prof}\nmission: {mission}\n"
-            f"clock: realtime\ncontrol_rate_hz: 100\nstop_when: mission_planner\nservices:\n" + "\n".join(svc) + "\n")
+            f"clock: realtime\ncontrol_rate_hz: 100\nstop_when: mission_planner\n{security}services:\n"
+            + "\n".join(svc) + "\n")
     return e2e.write(tmp, "faults_launch.yaml", text)
 
 

@@ -15,6 +15,12 @@
 # through ROS_DISCOVERY_SERVER=172.28.231.2:11811. To move the network, change the subnet, the
 # server address and ROS_DISCOVERY_SERVER together (all in this file).
 # Profiles, settings, volumes: as in compose.yaml.
+# DDS-Security: this file runs on an OPEN domain, explicitly (UUV_SECURITY: "" below; every
+# service logs a WARNING at start): any participant that reaches the bridge network or the
+# discovery server can command the thrusters. Secured participants discover by unicast
+# ($UUV_DDS_PEERS, docs/security.md), and the discovery server, a participant of its own, has
+# no identity in configs/security/policy.yaml, so the two do not combine. A vehicle runs
+# compose.yaml, which is secured.
 
 x-uuv: &uuv
   image: uuv-stack:latest
@@ -29,6 +35,7 @@ x-uuv: &uuv
   environment:
     FASTRTPS_DEFAULT_PROFILES_FILE: /opt/uuv/configs/dds/profiles_udp.xml
     ROS_DISCOVERY_SERVER: 172.28.231.2:11811
+    UUV_SECURITY: ""              # the explicit open domain (see above)
   volumes:
     - ../configs:/opt/uuv/configs:ro
 

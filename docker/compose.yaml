@@ -28,6 +28,15 @@
 # Volumes: ../configs is mounted read-only over the image's copy (edit configs without a
 # rebuild); the recorder writes into the named volume `recordings` (/recordings; copy out with
 # `docker compose cp recorder:/recordings ./recordings`).
+# DDS-Security (docs/security.md): every profile runs SECURED. Each DDS service authenticates
+# with its identity (its program's service name; the recorder: `recorder`) from the keystore
+# mounted read-only at /keystore: UUV_KEYSTORE on the host (default ../keystore, i.e. keystore/
+# of the repository, where the vehicle launch files keep theirs). The image has no uuv_keys:
+# make it on the host first (build/bin/uuv_keys init keystore && build/bin/uuv_keys add
+# keystore --all, or one start of uuv_launch configs/launch/vehicle.yaml) and let the
+# containers' user read it (chown -R 10001 keystore). Without a keystore the services exit
+# naming the missing file. Open domain, on which any participant can command the thrusters:
+# UUV_SECURITY= (empty) in the environment or docker/.env; every service then logs a WARNING.
 # Works with docker-compose 1.29 (Debian 12; profiles need >= 1.28) and docker compose v2.
 
 x-uuv: &uuv
@@ -40,10 +49,12 @@ x-uuv: &uuv
   init: true                      # tini as PID 1: signals reach the service, zombies reaped
   restart: on-failure
   stop_grace_period: 5s
-  environment:
+  environment: &uuv-env
     FASTRTPS_DEFAULT_PROFILES_FILE: /opt/uuv/configs/dds/profiles.xml
+    UUV_SECURITY: "${UUV_SECURITY-/keystore}"
   volumes:
     - ../configs:/opt/uuv/configs:ro
+    - ${UUV_KEYSTORE:-../keystore}:/keystore:ro
 
 x-health: &health
   interval: 10s
@@ -63,6 +74,7 @@ services:
               --report, /recordings/mission_report.json]
     volumes:
       - ../configs:/opt/uuv/configs:ro
+      - ${UUV_KEYSTORE:-../keystore}:/keystore:ro
       - recordings:/recordings
     healthcheck:
       <<: *health
@@ -92,8 +104,12 @@ services:
     command: [uuv_bag, record, --domain, "${UUV_DOMAIN:-42}", --vehicle-id, "${UUV_VEHICLE_ID:-seamor-1}",
               --profiles, /opt/uuv/configs/dds/profiles.xml, --clock, realtime, --rate, "100",
               --output-dir, /recordings]
+    environment:
+      <<: *uuv-env
+      UUV_SECURITY_IDENTITY: recorder   # uuv_bag's participant is named uuv_bag_record
     volumes:
       - ../configs:/opt/uuv/configs:ro
+      - ${UUV_KEYSTORE:-../keystore}:/keystore:ro
       - recordings:/recordings
     healthcheck:
       <<: *health
@@ -195,6 +211,7 @@ services:
     cap_add: [SYS_NICE]
     volumes:
       - ../configs:/opt/uuv/configs:ro
+      - ${UUV_KEYSTORE:-../keystore}:/keystore:ro
       - /dev/pts:/dev/pts
       - hil-devices:/hil:ro
     command: [uuv_thruster_driver, --domain, "${UUV_DOMAIN:-42}", --vehicle-id, "${UUV_VEHICLE_ID:-seamor-1}",
@@ -214,6 +231,7 @@ services:
     cap_add: [SYS_NICE]
     volumes:
       - ../configs:/opt/uuv/configs:ro
+      - ${UUV_KEYSTORE:-../keystore}:/keystore:ro
       - /dev/pts:/dev/pts
       - hil-devices:/hil:ro
     command: [uuv_depth_sensor, --domain, "${UUV_DOMAIN:-42}", --vehicle-id, "${UUV_VEHICLE_ID:-seamor-1}",

@@ -18,6 +18,18 @@ clock: realtime                     # the devices run in real time
 control_rate_hz: 100
 stop_when: mission_planner          # the launch ends when the mission is over
 
+# DDS-Security (docs/security.md): the vehicle side drives the thrusters (here the emulated
+# ESC), so the domain is secured exactly as on the vehicle.
+# uuv_launch makes the keystore below when it is missing (uuv_keys init + add --all), checks the
+# identities of these services (uuv_keys check) and starts nothing when that fails; the
+# emulator has no DDS participant and no identity. One computer: no $UUV_DDS_PEERS needed. An
+# open domain, on which any participant can command the thrusters: mode: open, or
+# uuv_launch --insecure-open-domain.
+security:
+  mode: required                    # required | open
+  keystore: ../../keystore          # made when missing; never committed
+  create: true                      # false: a missing keystore is an error
+
 services:
   # ---- in place of the water -----------------------------------------------------------
   - name: vehicle_emulator

@@ -20,6 +20,19 @@ clock: realtime
 control_rate_hz: 100
 stop_when: mission_planner
 
+# DDS-Security (docs/security.md): this launch shares its domain with the vehicle side, which
+# drives the thrusters and is secured, so this side is secured with the SAME keystore: the
+# one the vehicle side made, copied here (a second `uuv_keys init` would make CAs the vehicle
+# does not trust, so this launch does not make one: create: false). uuv_launch checks the
+# identities of these services (uuv_keys check) and starts nothing when that fails. Secured
+# participants discover by unicast: list the vehicle's address in env: {UUV_DDS_PEERS: "IP"}.
+# An open domain, on which any participant can command the thrusters: mode: open, or
+# uuv_launch --insecure-open-domain.
+security:
+  mode: required                    # required | open
+  keystore: ../../keystore          # copied from the vehicle; never committed
+  create: false                     # a missing keystore is an error
+
 services:
   - name: trajectory_generator
     exec: uuv_trajectory_generator

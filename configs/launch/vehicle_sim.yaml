@@ -11,6 +11,19 @@ profiles: ../dds/profiles.xml       # one interface / discovery server: ../dds/p
 clock: realtime
 control_rate_hz: 100
 
+# DDS-Security (docs/security.md): this launch shares its domain with the vehicle side, which
+# drives the thrusters and is secured, so this side is secured with the same keystore.
+# uuv_launch makes the keystore below when it is missing (uuv_keys init + add --all), checks the
+# identities of these services (uuv_keys check) and starts nothing when that fails. Every
+# computer of the vehicle's domain needs the SAME keystore (copy it; a second `init` makes CAs
+# the others do not trust) and, secured participants discovering by unicast, the addresses of
+# the other computers in env: {UUV_DDS_PEERS: "IP,..."}. An open domain, on which any
+# participant can command the thrusters: mode: open, or uuv_launch --insecure-open-domain.
+security:
+  mode: required                    # required | open
+  keystore: ../../keystore          # made when missing; never committed
+  create: true                      # false: a missing keystore is an error
+
 services:
   - name: controller                  # lost topside link: hold (brake, hold depth) | surface (0 N)
     exec: uuv_controller

@@ -2,27 +2,37 @@
 // all on Ctrl-C/SIGTERM, when the `stop_when` service exits, or when a required service dies.
 //
 //   uuv_launch configs/launch/sim.yaml [--bin-dir DIR] [--domain N] [--grace S]
-//              [--max-restarts N] [--restart-delay S]
+//              [--max-restarts N] [--restart-delay S] [--keystore DIR | --insecure-open-domain]
+//
+// DDS-Security (the launch file's `security:`, docs/security.md): with `mode: required` the
+// launcher makes the keystore when it is missing (uuv_keys init + add --all), issues missing
+// identities, checks the identities of the launch's services (uuv_keys check) and only then
+// starts them, each with $UUV_SECURITY and its name as identity; when the keystore cannot be
+// made or fails its check it starts nothing (exit 1). --keystore DIR secures the launch with
+// DIR instead of the file's keystore. An open domain (`mode: open`, or --insecure-open-domain)
+// logs a WARNING at every start: any participant on the domain can command the thrusters.
 //
 // A service marked `restart: true` in the launch file is started again when it dies (killed
 // by a signal, or exit code other than 0, 2 and 127 — 0 is a requested stop, 2 a bad command
-// line or file and 127 a program that cannot be started, which a restart would not fix), after --restart-delay s, at most --max-restarts
-// times; only when they are used up does its death count (required: the launch stops).
+// line or file and 127 a program that cannot be started, which a restart would not fix), after
+// --restart-delay s, at most --max-restarts times; only when they are used up does its death count
+// (required: the launch stops).
 //
 // Exit code: the `stop_when` service's exit code when it ended the launch; 1 when a required
-// service died unexpectedly (or could not be started); 2 for a bad launch file or command
-// line; 130/143 after SIGINT/SIGTERM.
+// service died unexpectedly (or could not be started, or the keystore of a secured launch
+// could not be made or failed its check); 2 for a bad launch file or command line; 130/143
+// after SIGINT/SIGTERM.
 // Lines a service prints starting with "status: " are shown as one live line when stdout is
 // a terminal (and every 5 s otherwise). The last line starting with "speed: " (the mission
 // planner prints "speed: X s simulated in Y s wall time = Z x real time" at its end) is
 // repeated as the launch's last line: a lockstep run reports how fast it ran.
-#include <CLI/CLI.hpp>
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -32,6 +42,7 @@
 #include <string>
 #include <vector>
 
+#include "keystore.hpp"
 #include "uuv/config/launch_config.hpp"
 
 namespace {
@@ -238,7 +249,10 @@ class Launcher {
       // DDS-Security identity = the service's name; keystore and ownership strength from the
       // launch file (read by uuv::dds::Participant, services/dds/include/uuv/dds/security.hpp).
       setenv("UUV_SECURITY_IDENTITY", s.name.c_str(), 1);
-      if (!spec_.security_dir.empty()) setenv("UUV_SECURITY", spec_.security_dir.c_str(), 1);
+      if (spec_.security_mode == uuv::config::SecurityMode::Required)
+        setenv("UUV_SECURITY", spec_.security_dir.c_str(), 1);
+      // An explicit open domain is open: no keystore from the launcher's environment either.
+      if (spec_.security_mode == uuv::config::SecurityMode::Open) unsetenv("UUV_SECURITY");
       if (s.ownership_strength >= 0)
         setenv("UUV_OWNERSHIP_STRENGTH", std::to_string(s.ownership_strength).c_str(), 1);
       std::vector<char*> argv;
@@ -342,6 +356,49 @@ class Launcher {
   std::string speed_;  ///< the last "speed: " line of a service
 };
 
+/// The WARNING of an open domain, at every start of a launch that chose one.
+void warn_open_domain(const uuv::config::LaunchSpec& spec, const std::string& file, bool by_flag) {
+  const std::string why = by_flag ? "--insecure-open-domain" : file + ": security.mode: open";
+  std::fprintf(stderr,
+               "[launch] WARNING: OPEN DDS DOMAIN %d (%s): no authentication, no access control, "
+               "no encryption. Any participant on domain %d can command the thrusters (a writer "
+               "of uuv/thrust_command with a higher ownership strength than the controller's "
+               "owns the command), publish false vehicle states and setpoints, and read every "
+               "message. Secure it: docs/security.md.\n",
+               spec.domain_id, why.c_str(), spec.domain_id);
+  if (spec.is_vehicle_launch())
+    std::fprintf(stderr,
+                 "[launch] WARNING: this launch drives the thrusters (service %s) on that open "
+                 "domain.\n",
+                 spec.thruster_service.c_str());
+}
+
+/// Makes or checks the keystore of a secured launch; false (after the message) when it is
+/// not usable, and the launch must not start.
+bool prepare_security(const uuv::config::LaunchSpec& spec, const std::string& bin_dir,
+                      const std::string& origin) {
+  const std::string keys = resolve_exec("uuv_keys", bin_dir);
+  const uuv::launch::KeystoreReport rep = uuv::launch::prepare_keystore(spec, keys, origin);
+  for (const auto& line : rep.log) std::fprintf(stderr, "[launch] security: %s\n", line.c_str());
+  if (!rep.error.empty()) {
+    std::fprintf(stderr,
+                 "uuv_launch: %s\nuuv_launch: the launch is secured (security.mode: required) "
+                 "and does not start without a usable keystore; to run on an open domain anyway "
+                 "(any participant can then command the thrusters), pass "
+                 "--insecure-open-domain\n",
+                 rep.error.c_str());
+    return false;
+  }
+  for (const auto& name : rep.without_identity)
+    std::fprintf(stderr,
+                 "[launch] security: %s has no identity in the keystore's policy: it cannot join "
+                 "the secured domain (fine for a service without DDS)\n",
+                 name.c_str());
+  std::fprintf(stderr, "[launch] security: DDS-Security on, keystore %s\n",
+               spec.security_dir.c_str());
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -358,6 +415,17 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000));
   app.add_option("--restart-delay", restart_delay, "seconds between a restartable service's death and its restart")
       ->check(CLI::Range(0.0, 60.0));
+  std::string keystore;
+  bool insecure_open_domain = false;
+  auto* keystore_opt = app.add_option(
+      "--keystore", keystore,
+      "secure the launch with this DDS-Security keystore (made when missing) instead of the "
+      "launch file's security.keystore");
+  app.add_flag("--insecure-open-domain", insecure_open_domain,
+               "run a secured launch on an OPEN DDS domain: no authentication, access control or "
+               "encryption, any participant on the domain can command the thrusters (a WARNING "
+               "at every start)")
+      ->excludes(keystore_opt);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -378,6 +446,23 @@ int main(int argc, char** argv) {
         if (s.args[i] == "--domain") s.args[i + 1] = std::to_string(domain);
     spec.domain_id = domain;
   }
+  if (!keystore.empty()) {
+    if (spec.security_mode != uuv::config::SecurityMode::Required) spec.create_keystore = true;
+    spec.security_mode = uuv::config::SecurityMode::Required;
+    spec.security_dir = std::filesystem::absolute(keystore).lexically_normal().string();
+  }
+  if (insecure_open_domain) {
+    spec.security_mode = uuv::config::SecurityMode::Open;
+    spec.security_dir.clear();
+  }
+  if (spec.security_mode == uuv::config::SecurityMode::Open)
+    warn_open_domain(spec, file, insecure_open_domain);
+  const std::string keystore_origin =
+      keystore.empty() ? file + ":" + std::to_string(spec.security_line) + ": security.keystore"
+                       : "--keystore";
+  if (spec.security_mode == uuv::config::SecurityMode::Required &&
+      !prepare_security(spec, bin_dir, keystore_origin))
+    return 1;
   if (pipe(g_sig_pipe) != 0) return 1;
   struct sigaction sa{};
   sa.sa_handler = on_signal;

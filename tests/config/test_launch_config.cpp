@@ -53,7 +53,7 @@ const std::vector<std::string> kBase = {
     /* 15 */ "      - --mission",
     /* 16 */ "      - ${mission}",
     /* 17 */ "  - {name: controller, exec: uuv_controller, args: [--rate, \"${control_rate_hz}\"]}",
-    /* 18 */ "  - {name: driver, exec: uuv_thruster_driver, required: false}",
+    /* 18 */ "  - {name: simulator, exec: uuv_plant_simulator, required: false}",
 };
 
 std::string join(const std::vector<std::string>& lines) {
@@ -178,6 +178,13 @@ TEST(LaunchConfig, VehicleSideLaunchWithoutMission) {
   EXPECT_EQ(s.vehicle_id, "v");
   ASSERT_EQ(s.services.size(), 1u);
   EXPECT_EQ(s.services[0].args, (Args{"--vehicle", kFixtureAbs + "/vehicle.yaml"}));
+  // a vehicle launch (it starts uuv_thruster_driver), secured with a keystore next to it
+  EXPECT_TRUE(s.is_vehicle_launch());
+  EXPECT_EQ(s.thruster_service, "thruster_driver");
+  EXPECT_EQ(s.security_mode, config::SecurityMode::Required);
+  EXPECT_EQ(s.security_dir, kFixtureAbs + "/vehicle_side/keystore");
+  EXPECT_TRUE(s.create_keystore);
+  EXPECT_EQ(s.security_line, 8);
 }
 
 TEST(LaunchConfig, AbsolutePathsAndLimits) {
@@ -271,6 +278,78 @@ TEST(LaunchConfig, RepositorySimLaunchFiles) {
   expect_sim_launch(load_launch(kRepo + "/configs/launch/sim_lockstep.yaml"), Clock::Lockstep);
 }
 
+// ---- security ------------------------------------------------------------------------------
+
+TEST(LaunchSecurity, NoKeyIsOpenAndNoVehicleLaunch) {
+  const LaunchSpec s = parse(join(kBase));
+  EXPECT_EQ(s.security_mode, config::SecurityMode::Unspecified);
+  EXPECT_TRUE(s.security_dir.empty());
+  EXPECT_FALSE(s.is_vehicle_launch());
+  EXPECT_EQ(s.security_line, 0);
+}
+
+TEST(LaunchSecurity, RequiredWithKeystore) {
+  const LaunchSpec s = parse(with_line(0, "", {"security: {mode: required, keystore: ks}"}));
+  EXPECT_EQ(s.security_mode, config::SecurityMode::Required);
+  EXPECT_EQ(s.security_dir, kFixtureAbs + "/ks");  // need not exist
+  EXPECT_TRUE(s.create_keystore);                  // the default
+  EXPECT_EQ(s.security_line, 19);
+  const LaunchSpec fixed = parse(with_line(
+      0, "", {"security:", "  mode: required", "  keystore: /abs/ks/", "  create: false"}));
+  EXPECT_EQ(fixed.security_dir, "/abs/ks/");
+  EXPECT_FALSE(fixed.create_keystore);
+}
+
+TEST(LaunchSecurity, PathShorthandIsRequiredWithoutCreate) {
+  const LaunchSpec s = parse(with_line(0, "", {"security: ../ks"}));
+  EXPECT_EQ(s.security_mode, config::SecurityMode::Required);
+  EXPECT_EQ(s.security_dir, abs_norm(kFixtureDir + "/../ks"));
+  EXPECT_FALSE(s.create_keystore);
+}
+
+TEST(LaunchSecurity, OpenIsExplicitAndKeepsNoKeystore) {
+  const LaunchSpec s = parse(with_line(0, "", {"security: {mode: open, keystore: ks}"}));
+  EXPECT_EQ(s.security_mode, config::SecurityMode::Open);
+  EXPECT_TRUE(s.security_dir.empty());  // the services never get it while open
+  EXPECT_STREQ(config::to_string(config::SecurityMode::Open), "open");
+  EXPECT_STREQ(config::to_string(config::SecurityMode::Required), "required");
+}
+
+TEST(LaunchSecurity, ThrusterDriverMakesAVehicleLaunch) {
+  // as exec, as a path, and as the program uuv_wait_device execs (hil.yaml)
+  for (const std::string& svc :
+       {std::string("  - {name: driver, exec: uuv_thruster_driver}"),
+        std::string("  - {name: driver, exec: /opt/uuv/bin/uuv_thruster_driver}"),
+        std::string("  - {name: driver, exec: uuv_wait_device, args: [/dev/x, --, "
+                    "uuv_thruster_driver]}")}) {
+    SCOPED_TRACE(svc);
+    const LaunchSpec s = parse(with_line(18, svc, {"security: {mode: open}"}));
+    EXPECT_TRUE(s.is_vehicle_launch());
+    EXPECT_EQ(s.thruster_service, "driver");
+    expect_error(with_line(18, svc), 1, "security",
+                 "missing: this is a vehicle launch (service 'driver' at line 18 starts "
+                 "uuv_thruster_driver)");
+  }
+}
+
+TEST(LaunchSecurityErrors, BadValues) {
+  expect_error(with_line(0, "", {"security: {mode: on, keystore: ks}"}), 19, "security.mode",
+               "must be one of: required, open (got 'on')");
+  expect_error(with_line(0, "", {"security: {keystore: ks}"}), 19, "security.mode",
+               "missing required key");
+  expect_error(with_line(0, "", {"security: {mode: required}"}), 19, "security",
+               "mode required needs keystore: DIR");
+  expect_error(with_line(0, "", {"security: {mode: required, keystore: ''}"}), 19,
+               "security.keystore", "must name a keystore directory");
+  expect_error(with_line(0, "", {"security: {mode: required, keystore: ks, create: maybe}"}), 19,
+               "security.create", "expected true or false");
+  expect_error(with_line(0, "", {"security:", "  mode: open", "  keystroe: ks"}), 21,
+               "security.keystroe", "allowed keys: mode, keystore, create");
+  expect_error(with_line(0, "", {"security:"}), 19, "security", "expected a string, got nothing");
+  expect_error(with_line(0, "", {"security: [ks]"}), 19, "security",
+               "expected a string, got a list");
+}
+
 // ---- errors: services and substitution --------------------------------------------------
 
 TEST(LaunchConfigErrors, DuplicateServiceName) {
@@ -288,7 +367,7 @@ TEST(LaunchConfigErrors, ServiceNameEmptyOrBad) {
 
 TEST(LaunchConfigErrors, StopWhenNamesNoService) {
   expect_error(with_line(8, "stop_when: plan"), 8, "stop_when",
-               "names no service: 'plan' (services: planner, controller, driver)");
+               "names no service: 'plan' (services: planner, controller, simulator)");
 }
 
 TEST(LaunchConfigErrors, UnknownVariable) {

@@ -5,7 +5,9 @@
 
 Cases
   compose         `docker-compose config` of docker/compose.yaml and docker/compose.udp.yaml for
-                  no profile, `sim` and `vehicle`; per profile the expected services; every
+                  no profile, `sim` and `vehicle`; per profile the expected services; compose.yaml
+                  secured (every DDS service: UUV_SECURITY=/keystore, the keystore mounted
+                  read-only, an identity of the policy), compose.udp.yaml explicitly open; every
                   command is an executable of BUILD/bin (or of the image's packages), every
                   option it passes is in that program's --help, every /opt/uuv/configs path it
                   names is a file of configs/, every bind mount source exists; networking (host
@@ -16,13 +18,17 @@ Cases
                   (.so -> package with `dpkg -S`); binaries missing from the build are skipped.
   profiles_udp    configs/dds/profiles_udp.xml: UDPv4 only, no builtin transports, the
                   whitelist marker, and every QoS profile identical to profiles.xml.
-  launch_vehicle  `uuv_launch configs/launch/vehicle.yaml` (log driver + file depth sensor):
-                  all three services run for 8 s and talk (a recorder of the test: the
-                  sensor's states, the controller's commands answering them, the driver's
-                  status), a SIGINT stops them (exit 130).
+  launch_vehicle  `uuv_launch configs/launch/vehicle.yaml` (log driver + file depth sensor),
+                  secured as shipped (the launcher makes the keystore, here in the test's
+                  directory with --keystore): all three services run for 8 s and talk (a
+                  recorder of the test with the keystore's `recorder` identity: the sensor's
+                  states, the controller's commands answering them, the driver's status), a
+                  SIGINT stops them (exit 130).
   launch_split    `uuv_launch vehicle_sim.yaml` + `uuv_launch topside.yaml` (two launches, one
-                  host) run the demo mission to completion: the topside's recording holds
-                  REACHED for each of the mission's legs and the final state at the last target.
+                  host, secured as shipped with one keystore: the vehicle side makes it, the
+                  topside, create: false, uses it) run the demo mission to completion: the
+                  topside's recording holds REACHED for each of the mission's legs and the
+                  final state at the last target.
 
 The launch cases check data (recordings, exit codes), never log text (only printed).
 
@@ -83,6 +89,18 @@ PROFILES_OF = {"docker/compose.udp.yaml": (None, "sim", "vehicle")}  # hil: host
 CONTAINER_CONFIGS = "/opt/uuv/configs/"
 # Programs of the image that are not ours: from Debian packages installed in the runtime stage.
 PACKAGE_PROGRAMS = {"fast-discovery-server": "fastdds-tools"}
+# DDS-Security in compose.yaml: the keystore mounted here, and each program's identity when
+# UUV_SECURITY_IDENTITY does not name one (its participant's name); programs without DDS: None.
+KEYSTORE_MOUNT = "/keystore"
+DEFAULT_IDENTITY = {"uuv_mission_planner": "mission_planner", "uuv_trajectory_generator": "trajectory_generator",
+                    "uuv_controller": "controller", "uuv_plant_simulator": "plant_simulator",
+                    "uuv_thruster_driver": "thruster_driver", "uuv_depth_sensor": "depth_sensor",
+                    "uuv_bag": "uuv_bag_record", "uuv_vehicle_emulator": None, "fast-discovery-server": None}
+
+
+def policy_services(args):
+    with open(os.path.join(args.repo, "configs", "security", "policy.yaml")) as f:
+        return set(load_yaml(f.read())["services"])
 
 
 def compose_cmd():
@@ -182,8 +200,12 @@ def compose(args):
                 check(hc[:2] == ["CMD", "uuv-healthcheck"] and len(hc) == 3 and hc[2] == command[0],
                       f"{where}: health check `uuv-healthcheck {command[0]}`")
                 check(s.get("init") is True, f"{where}: init (signals reach the service)")
+                mounts = {}
                 for v in s.get("volumes") or []:
                     src = v.split(":")[0] if isinstance(v, str) else v.get("source")
+                    mounts[v.split(":")[1] if isinstance(v, str) else v.get("target")] = v
+                    if isinstance(v, str) and v.split(":")[1] == KEYSTORE_MOUNT:
+                        continue  # made on the host by uuv_keys / uuv_launch, never in the repository
                     if src.startswith("/"):
                         check(os.path.exists(src), f"{where}: bind mount source {src} exists")
                         if src.rstrip("/").endswith("/configs"):
@@ -194,6 +216,17 @@ def compose(args):
                 env = s.get("environment") or {}
                 if isinstance(env, list):
                     env = dict(e.split("=", 1) for e in env)
+                identity = env.get("UUV_SECURITY_IDENTITY") or DEFAULT_IDENTITY.get(command[0], "?")
+                if udp and identity is not None:
+                    check(env.get("UUV_SECURITY") == "", f"{where}: explicitly open (UUV_SECURITY empty: the "
+                                                         f"services warn)")
+                elif identity is not None:
+                    ks = mounts.get(KEYSTORE_MOUNT, "")
+                    check(env.get("UUV_SECURITY") == KEYSTORE_MOUNT and isinstance(ks, str) and ks.endswith(":ro"),
+                          f"{where}: secured: UUV_SECURITY={env.get('UUV_SECURITY')}, keystore mounted read-only "
+                          f"at {KEYSTORE_MOUNT} ({ks or 'not mounted'})")
+                    check(identity in policy_services(args), f"{where}: its identity '{identity}' is a service of "
+                                                             f"configs/security/policy.yaml")
                 prof_file = env.get("FASTRTPS_DEFAULT_PROFILES_FILE", "")
                 want_xml = "profiles_udp.xml" if udp else "profiles.xml"
                 check(prof_file.endswith("/" + want_xml) and os.path.isfile(
@@ -466,12 +499,26 @@ def profiles_udp(args):
 
 # ---- launch files -------------------------------------------------------------------------
 
-def launch(args, path, tmp, name, domain):
+def launch(args, path, tmp, name, domain, keystore):
+    """uuv_launch of a secured launch file with `keystore` in place of the file's own (which
+    is in the repository)."""
     log = open(os.path.join(tmp, name + ".log"), "wb")
-    p = subprocess.Popen([os.path.join(args.bin, "uuv_launch"), path, "--domain", str(domain)],
+    p = subprocess.Popen([os.path.join(args.bin, "uuv_launch"), path, "--domain", str(domain),
+                          "--keystore", keystore],
                          stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
                          start_new_session=True, cwd=tmp)
     return p
+
+
+def wait_started(p, tmp, name, timeout=60):
+    """Waits until the launch `name` started its services (its keystore is made and checked)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline and p.poll() is None:
+        if "[launch] started " in read(tmp, name):
+            return
+        time.sleep(0.1)
+    raise Failure(f"uuv_launch {name} started no service within {timeout} s (exit {p.poll()}):\n"
+                  + read(tmp, name)[-2000:])
 
 
 def stop(p, sig=signal.SIGINT, timeout=20):
@@ -489,8 +536,11 @@ def stop(p, sig=signal.SIGINT, timeout=20):
 
 
 def read(tmp, name):
-    with open(os.path.join(tmp, name + ".log"), errors="replace") as f:
-        return f.read()
+    try:
+        with open(os.path.join(tmp, name + ".log"), errors="replace") as f:
+            return f.read()
+    except FileNotFoundError:  # that launch was never started
+        return ""
 
 
 def bag_rows(args, path, topic, tmp):
@@ -512,13 +562,22 @@ def launch_vehicle(args):
         raise Skip("uuv_bag is not built (the case records what the services publish)")
     tmp = tempfile.mkdtemp(prefix="uuv-deploy-vehicle-")
     s = Stack(args, tmp)
+    keystore = os.path.join(tmp, "keystore")
     # Every vehicle id on the launch's domain (the launch file names its own).
     rec = Recording(s, topics=["uuv/vehicle_state", "uuv/thrust_command", "uuv/thruster_status"],
                     options=["--domain", str(args.domain), "--profiles", s.profiles])
     p = None
     try:
-        rec.start()
-        p = launch(args, os.path.join(args.repo, "configs/launch/vehicle.yaml"), tmp, "vehicle", args.domain)
+        p = launch(args, os.path.join(args.repo, "configs/launch/vehicle.yaml"), tmp, "vehicle", args.domain,
+                   keystore)
+        wait_started(p, tmp, "vehicle")
+        # The recorder joins the secured domain with the keystore's recorder identity (uuv_bag
+        # takes them from the environment, as under uuv_launch).
+        os.environ.update(UUV_SECURITY=keystore, UUV_SECURITY_IDENTITY="recorder")
+        try:
+            rec.start()
+        finally:
+            del os.environ["UUV_SECURITY"], os.environ["UUV_SECURITY_IDENTITY"]
         time.sleep(8.0)
         alive = p.poll() is None
         rc = stop(p)
@@ -553,16 +612,24 @@ def launch_split(args):
     if not os.access(os.path.join(args.bin, "uuv_launch"), os.X_OK):
         raise Skip("uuv_launch is not built")
     tmp = tempfile.mkdtemp(prefix="uuv-deploy-split-")
-    veh = launch(args, os.path.join(args.repo, "configs/launch/vehicle_sim.yaml"), tmp, "vehicle", args.domain)
+    keystore = os.path.join(tmp, "keystore")
+    veh = launch(args, os.path.join(args.repo, "configs/launch/vehicle_sim.yaml"), tmp, "vehicle", args.domain,
+                 keystore)
     top = None
+    rc = None
+    vehicle_alive = False
     try:
+        wait_started(veh, tmp, "vehicle")  # the vehicle side made the keystore the topside uses
         time.sleep(1.0)
-        top = launch(args, os.path.join(args.repo, "configs/launch/topside.yaml"), tmp, "topside", args.domain)
+        top = launch(args, os.path.join(args.repo, "configs/launch/topside.yaml"), tmp, "topside", args.domain,
+                     keystore)
         try:
             rc = top.wait(timeout=240)
         except subprocess.TimeoutExpired:
             rc = None
         vehicle_alive = veh.poll() is None
+    except Failure as e:
+        check(False, str(e))
     finally:
         if top is not None:
             stop(top)

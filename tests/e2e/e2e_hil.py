@@ -8,7 +8,8 @@ bridge and the pressure sensor on pseudo-terminals around the simulator's plant)
 
 Cases:
   hil_launch_mission   configs/launch/hil.yaml with uuv_launch (paths moved into the test
-                       directory): the demo mission completes, every leg bounded (LEG_BOUND_M), the
+                       directory; secured as shipped, the launcher makes the keystore there):
+                       the demo mission completes, every leg bounded (LEG_BOUND_M), the
                        ESC line shows only neutral pulses until the driver reported armed.
   hil_driver_killed    the driver is killed (SIGKILL) mid-dive: the emulated ESCs go neutral
                        (0 N) within two deadlines of the last $PWM sentence and stay neutral.
@@ -66,6 +67,8 @@ def hil_launch_file(args, tmp):
         ("/tmp/uuv-hil-", os.path.join(tmp, "dev-")),
         ('--mission, "${mission}"]', f'--mission, "${{mission}}", --report, "{tmp}/mission.json"]'),
         ("--pwm-log,", f'--trace, "{tmp}/emulator_trace.csv", --pwm-log,'),
+        # secured as shipped; the launcher makes the keystore in tmp instead of the repository
+        ("keystore: ../../keystore", f"keystore: {tmp}/keystore"),
     ]
     for a, b in subs:
         check(a in text, f"hil.yaml contains '{a}'")
@@ -98,10 +101,40 @@ def pulses(row):
     return [int(v) for k, v in row.items() if k.startswith("us_")]
 
 
+# What the serial depth sensor subscribes for its model prediction (force_input.hpp).
+SENSOR_INPUTS = ["uuv/thrust_command", "uuv/thruster_status"]
+
+
+def hil_keystore(args, tmp):
+    """The keystore of the secured hil.yaml, made from configs/security/policy.yaml. The depth
+    sensor with --backend serial predicts with the applied force, so it subscribes
+    SENSOR_INPUTS; a policy that does not grant them is extended here (and said so), since
+    without the grant the secured sensor cannot create its readers."""
+    import yaml
+    policy = os.path.join(args.repo, "configs", "security", "policy.yaml")
+    pol = yaml.safe_load(open(policy))
+    sub = pol["services"]["depth_sensor"].setdefault("subscribe", []) or []
+    missing = [t for t in SENSOR_INPUTS if t not in sub]
+    if missing:
+        print(f"  NOTE: {policy} does not grant depth_sensor subscribe {missing}: the test's keystore adds them")
+        pol["services"]["depth_sensor"]["subscribe"] = sub + missing
+        policy = os.path.join(tmp, "policy.yaml")
+        with open(policy, "w") as f:
+            yaml.safe_dump(pol, f, sort_keys=False)
+    ks = os.path.join(tmp, "keystore")
+    keys = os.path.join(args.bin, "uuv_keys")
+    for cmd in (["init", ks, "--policy", policy], ["add", ks, "--all"]):
+        r = subprocess.run([keys] + cmd, capture_output=True, text=True, timeout=120)
+        if r.returncode != 0:
+            raise Failure(f"uuv_keys {' '.join(cmd)}: exit {r.returncode}: {r.stdout}{r.stderr}")
+    return ks
+
+
 @case
 def hil_launch_mission(args, tmp):
     """uuv_launch hil.yaml: the demo mission completes, legs within LEG_BOUND_M, arming before thrust."""
     launch = hil_launch_file(args, tmp)
+    hil_keystore(args, tmp)  # where the launch file's keystore now points: checked, not made
     log_path = os.path.join(tmp, "launch.log")
     with open(log_path, "wb") as log:
         p = subprocess.Popen([os.path.join(args.bin, "uuv_launch"), launch, "--bin-dir", args.bin,

@@ -10,6 +10,18 @@ add_test(NAME security_keys
                  --work ${CMAKE_CURRENT_BINARY_DIR}/keys_test)
 set_tests_properties(security_keys PROPERTIES LABELS "security" TIMEOUT 120)
 
+# uuv_launch and the launch file's `security:` (stub services, no DDS): the vehicle launches
+# as shipped start secured, making / checking the keystore; a keystore that cannot be made or
+# fails its check starts nothing; the open-domain opt-out warns; bad values are named.
+foreach(_case secured_default refuses opt_out bad_values)
+  add_test(NAME security_launch_${_case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/launch_security.py ${_case}
+                   --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR}
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/launch_${_case})
+  set_tests_properties(security_launch_${_case} PROPERTIES LABELS "security;launch" TIMEOUT 300
+                       SKIP_RETURN_CODE 77)
+endforeach()
+
 if(UUV_BUILD_DDS)
   find_package(CLI11 REQUIRED)
   find_package(nlohmann_json REQUIRED)

@@ -154,7 +154,55 @@ ServiceSpec read_service(const Node& s, const Variables& vars) {
   return out;
 }
 
+/// A keystore directory given relative to `base` (or absolute); it need not exist yet.
+std::string keystore_dir(const Node& n, const fs::path& base) {
+  const std::string dir = n.as_string();
+  if (dir.empty()) n.fail("must name a keystore directory (uuv_keys init DIR)");
+  return (fs::path(dir).is_absolute() ? fs::path(dir) : base / dir).lexically_normal().string();
+}
+
+void read_security(const Node& sec, const fs::path& base, LaunchSpec& spec) {
+  spec.security_line = sec.line();
+  if (!sec.is_map()) {
+    // `security: PATH`: a keystore made beforehand.
+    spec.security_mode = SecurityMode::Required;
+    spec.security_dir = keystore_dir(sec, base);
+    spec.create_keystore = false;
+    return;
+  }
+  sec.require_keys({"mode", "keystore", "create"});
+  spec.security_mode = sec.at("mode").as_enum<SecurityMode>(
+      {{"required", SecurityMode::Required}, {"open", SecurityMode::Open}});
+  std::string dir;
+  if (auto ks = sec.find("keystore")) dir = keystore_dir(*ks, base);
+  bool create = true;
+  if (auto cr = sec.find("create")) create = cr->as_bool();
+  if (spec.security_mode == SecurityMode::Required) {
+    if (dir.empty())
+      sec.fail("mode required needs keystore: DIR (the uuv_keys keystore; made when missing)");
+    spec.security_dir = dir;
+    spec.create_keystore = create;
+  }
+}
+
+/// Whether `text` names the thruster driver program (as a name or as a path).
+bool names_thruster_driver(const std::string& text) {
+  return fs::path(text).filename() == kThrusterDriverProgram;
+}
+
 }  // namespace
+
+const char* to_string(SecurityMode mode) noexcept {
+  switch (mode) {
+    case SecurityMode::Unspecified:
+      return "unspecified";
+    case SecurityMode::Required:
+      return "required";
+    case SecurityMode::Open:
+      return "open";
+  }
+  return "?";
+}
 
 const char* to_string(Clock clock) noexcept {
   switch (clock) {
@@ -201,11 +249,7 @@ LaunchSpec read_launch(const Node& root, const std::string& base_dir) {
   spec.vehicle_file = resolve_file(root.at("vehicle"), base);
   spec.profiles_file = resolve_file(root.at("profiles"), base);
   if (auto m = root.find("mission")) spec.mission_file = resolve_file(*m, base);
-  if (auto sec = root.find("security")) {
-    const std::string dir = sec->as_string();
-    if (dir.empty()) sec->fail("must name a keystore directory (uuv_keys init DIR)");
-    spec.security_dir = (fs::path(dir).is_absolute() ? fs::path(dir) : base / dir).lexically_normal().string();
-  }
+  if (auto sec = root.find("security")) read_security(*sec, base, spec);
 
   spec.clock = root.at("clock").as_enum<Clock>(
       {{"realtime", Clock::Realtime}, {"lockstep", Clock::Lockstep}});
@@ -252,6 +296,25 @@ LaunchSpec read_launch(const Node& root, const std::string& base_dir) {
       s.at("name").fail("duplicate service name '" + svc.name + "' (first given at line " +
                         std::to_string(pos->second) + ")");
     spec.services.push_back(std::move(svc));
+  }
+
+  for (const auto& svc : spec.services) {
+    bool drives = names_thruster_driver(svc.exec);
+    for (const auto& a : svc.args) drives = drives || names_thruster_driver(a);
+    if (drives) {
+      spec.thruster_service = svc.name;
+      break;
+    }
+  }
+  if (spec.is_vehicle_launch() && spec.security_mode == SecurityMode::Unspecified) {
+    const ServiceSpec& svc = *spec.find_service(spec.thruster_service);
+    throw ConfigError(
+        root.file(), root.line(), "security",
+        "missing: this is a vehicle launch (service '" + svc.name + "' at line " +
+            std::to_string(svc.line) + " starts " + kThrusterDriverProgram +
+            "), so it must say how its DDS domain is protected: security: {mode: required, "
+            "keystore: DIR}, or security: {mode: open} for an open domain on which any "
+            "participant can command the thrusters");
   }
 
   if (auto sw = root.find("stop_when")) {

@@ -294,6 +294,14 @@ ParticipantCore::ParticipantCore(const ParticipantOptions& options)
       qos.properties().properties().emplace_back(key, value);
     }
     spdlog::info("uuv::dds: DDS-Security on: identity '{}' from {}", identity, security_dir_);
+  } else if (const char* chosen = std::getenv(kSecurityEnvVar);
+             chosen != nullptr && options.security_dir.empty()) {
+    // $UUV_SECURITY set but empty is the deployments' explicit opt-out (docker/compose*.yaml:
+    // UUV_SECURITY=), said at every start like uuv_launch --insecure-open-domain.
+    spdlog::warn(
+        "uuv::dds: OPEN DDS DOMAIN {} (${} is empty): no authentication, no access control, no "
+        "encryption; any participant on the domain can command the thrusters (docs/security.md)",
+        options.domain_id, kSecurityEnvVar);
   }
   const std::string discovery = env_or("", kDiscoveryEnvVar);
   if (!discovery.empty() && discovery != "multicast" && discovery != "unicast") {

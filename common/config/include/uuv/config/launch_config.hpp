@@ -12,9 +12,23 @@
 //   stop_when:       NAME         optional: the service whose exit ends the launch
 //   env:             {VAR: value} optional: extra environment for every service; VAR is
 //                                 [A-Za-z_][A-Za-z0-9_]*
-//   security:        PATH         optional: a DDS-Security keystore directory (uuv_keys); every
-//                                 service authenticates as its `name` (KEYSTORE/enclaves/NAME).
-//                                 Not checked here: each service names a missing file itself
+//   security:                     DDS-Security of the launch's domain. Optional, except in a
+//                                 VEHICLE launch (one that starts uuv_thruster_driver, as exec
+//                                 or as an argument, e.g. of uuv_wait_device): there it is
+//                                 required, so that an open domain is always a written choice.
+//                                 Without the key a launch is open (the simulations).
+//     mode:      required | open  required: every service authenticates as its `name`
+//                                 (KEYSTORE/enclaves/NAME); uuv_launch makes or checks the
+//                                 keystore first and does not start open. open: no
+//                                 DDS-Security; uuv_launch logs a WARNING at every start of a
+//                                 vehicle launch (any participant can command the thrusters)
+//     keystore:  PATH             the keystore directory (uuv_keys); required with `required`,
+//                                 allowed with `open` (unused, so that switching back is one
+//                                 word); need not exist yet
+//     create:    BOOL             optional, default true: uuv_launch makes a missing keystore
+//                                 and missing identities of the launch's services with
+//                                 uuv_keys; false: a missing keystore is an error
+//   security:        PATH         shorthand for {mode: required, keystore: PATH, create: false}
 //   services:                     required, at least one
 //     - name:     NAME            required, unique, [A-Za-z0-9_-]+
 //       exec:     PROGRAM         required, non-empty: a program name (the launcher looks it
@@ -58,6 +72,19 @@ enum class Clock {
 /// The file spelling: "realtime", "lockstep".
 const char* to_string(Clock clock) noexcept;
 
+/// DDS-Security of a launch (the `security:` key).
+enum class SecurityMode {
+  Unspecified,  ///< no `security:` key: open (allowed only in a launch that is no vehicle launch)
+  Required,     ///< "required": secured, the keystore is made or checked before any service
+  Open,         ///< "open": an explicit open domain
+};
+
+/// The file spelling: "unspecified", "required", "open".
+const char* to_string(SecurityMode mode) noexcept;
+
+/// The program whose presence in a launch makes it a vehicle launch (it drives the thrusters).
+inline constexpr const char* kThrusterDriverProgram = "uuv_thruster_driver";
+
 inline constexpr int kMaxDomainId = 232;
 inline constexpr std::size_t kMaxVehicleIdLength = 31;
 inline constexpr double kMaxControlRateHz = 10000.0;
@@ -87,7 +114,15 @@ struct LaunchSpec {
   std::string stop_when;                   ///< a service name, or empty
   std::vector<ServiceSpec> services;       ///< never empty, in file order, names unique
   std::map<std::string, std::string> env;  ///< after substitution
-  std::string security_dir;                ///< absolute; empty: open (no DDS-Security)
+  SecurityMode security_mode = SecurityMode::Unspecified;
+  std::string security_dir;      ///< absolute keystore when Required; empty otherwise
+  bool create_keystore = false;  ///< make a missing keystore / identity (security.create)
+  int security_line = 0;         ///< line of the `security:` key (0: absent)
+  /// The service that starts uuv_thruster_driver (exec or an argument); empty when none.
+  std::string thruster_service;
+
+  /// Whether the launch drives thrusters (starts uuv_thruster_driver).
+  bool is_vehicle_launch() const noexcept { return !thruster_service.empty(); }
 
   /// The service called `name`, or nullptr.
   const ServiceSpec* find_service(const std::string& name) const noexcept;
