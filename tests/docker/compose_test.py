@@ -6,8 +6,10 @@ completion, and checks what a user's first commands would show.
   python3 tests/docker/compose_test.py --repo REPO [--profiles sim,hil] [--domain 212]
                                        [--mission demo.yaml] [--keep DIR] [--json FILE]
 
-Per profile: `docker-compose up --abort-on-container-exit --exit-code-from mission_planner`
-exit 0; every service of the profile healthy at least once (polled from `docker ps`); the
+Per profile, secured as compose.yaml runs by default (a keystore made on the host with the
+clean copy's uuv_keys, tests/security/stack_keystore.py, owned by the containers' uid 10001,
+mounted through UUV_KEYSTORE): `docker-compose up --abort-on-container-exit --exit-code-from
+mission_planner` exit 0; every service of the profile healthy at least once (polled from `docker ps`); the
 recording copied out of the `recordings` volume and validated (`uuv_bag info` in the image:
 indexed, vehicle_state and thrust_command recorded; and @mcap/core's verify.cjs when node and
 tests/mcap/verify/node_modules exist); the planner's report: every leg done; hil, while real
@@ -37,6 +39,8 @@ import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "e2e"))
 from hil_truth import truth  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "security"))
+import stack_keystore  # noqa: E402
 
 SKIP = 77
 # hil legs, as tests/e2e/e2e_hil.py: the TRUE tracking error (the emulator's plant trace
@@ -222,11 +226,31 @@ def check_arming(rec_dir):
           f"arming before thrust: the first {first} sentences ({lead:.2f} s; --arm-delay 2.0) are neutral")
 
 
-def run_profile(args, env, dc, src, image, profile, domain, tmp):
+CONTAINER_UID = 10001  # the image's user (docker/Dockerfile): it must read the key files
+
+
+def make_keystore(src, tmp):
+    """The host keystore compose.yaml mounts at /keystore (UUV_KEYSTORE): made with the clean
+    copy's uuv_keys (the image has none), readable by the containers' user only."""
+    ks = os.path.join(tmp, "keystore")
+    shutil.rmtree(ks, ignore_errors=True)
+    try:
+        stack_keystore.make(["python3", os.path.join(src, "services", "keys", "uuv_keys.py")], src, ks, tmp)
+    except stack_keystore.KeystoreError as e:
+        raise Failure(str(e))
+    for root, dirs, files in os.walk(ks):
+        for n in [root] + [os.path.join(root, f) for f in files]:
+            os.chown(n, CONTAINER_UID, CONTAINER_UID)
+    return ks
+
+
+def run_profile(args, env, dc, src, image, profile, domain, tmp, keystore):
     project = f"uuvct{os.getpid()}{profile}"
     compose = dc + ["-p", project, "-f", os.path.join(src, "docker/compose.yaml"), "--profile", profile]
+    # secured, as compose.yaml runs by default: the test's keystore in place of ../keystore
     penv = dict(env, UUV_IMAGE=image, UUV_DOMAIN=str(domain), UUV_MISSION=args.mission,
-                UUV_VEHICLE_ID=f"ct-{profile}")
+                UUV_VEHICLE_ID=f"ct-{profile}", UUV_KEYSTORE=keystore)
+    penv.pop("UUV_SECURITY", None)
     log(f"[{profile}] {' '.join(compose)} up (domain {domain})")
     watch = HealthWatch(env, project)
     t0 = time.time()
@@ -342,8 +366,11 @@ def main():
         size = run(["docker", "image", "inspect", args.image, "--format", "{{.Size}}"], env=env).stdout.strip()
         figures["image_mb"] = round(int(size) / 1e6, 1) if size.isdigit() else None
         log(f"  image size: {figures['image_mb']} MB")
+        keystore = make_keystore(src, tmp)
+        log(f"keystore: {keystore} (owner uid {CONTAINER_UID})")
         for i, prof in enumerate(p for p in args.profiles.split(",") if p):
-            figures["profiles"].append(run_profile(args, env, dc, src, args.image, prof, args.domain + i, tmp))
+            figures["profiles"].append(run_profile(args, env, dc, src, args.image, prof, args.domain + i, tmp,
+                                                   keystore))
     except Failure as e:
         log(f"FAILED: {e}\n(files kept in {tmp})")
         return 1

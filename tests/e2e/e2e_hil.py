@@ -26,6 +26,8 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e import Failure, Stack, check, run_cases, read_csv  # noqa: E402
 from hil_truth import truth  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "security"))
+import stack_keystore  # noqa: E402
 
 CASES = {}
 # Every leg's TRUE tracking error — max |z - z_d| of the emulator's plant depth (the water,
@@ -101,33 +103,14 @@ def pulses(row):
     return [int(v) for k, v in row.items() if k.startswith("us_")]
 
 
-# What the serial depth sensor subscribes for its model prediction (force_input.hpp).
-SENSOR_INPUTS = ["uuv/thrust_command", "uuv/thruster_status"]
-
-
 def hil_keystore(args, tmp):
-    """The keystore of the secured hil.yaml, made from configs/security/policy.yaml. The depth
-    sensor with --backend serial predicts with the applied force, so it subscribes
-    SENSOR_INPUTS; a policy that does not grant them is extended here (and said so), since
-    without the grant the secured sensor cannot create its readers."""
-    import yaml
-    policy = os.path.join(args.repo, "configs", "security", "policy.yaml")
-    pol = yaml.safe_load(open(policy))
-    sub = pol["services"]["depth_sensor"].setdefault("subscribe", []) or []
-    missing = [t for t in SENSOR_INPUTS if t not in sub]
-    if missing:
-        print(f"  NOTE: {policy} does not grant depth_sensor subscribe {missing}: the test's keystore adds them")
-        pol["services"]["depth_sensor"]["subscribe"] = sub + missing
-        policy = os.path.join(tmp, "policy.yaml")
-        with open(policy, "w") as f:
-            yaml.safe_dump(pol, f, sort_keys=False)
-    ks = os.path.join(tmp, "keystore")
-    keys = os.path.join(args.bin, "uuv_keys")
-    for cmd in (["init", ks, "--policy", policy], ["add", ks, "--all"]):
-        r = subprocess.run([keys] + cmd, capture_output=True, text=True, timeout=120)
-        if r.returncode != 0:
-            raise Failure(f"uuv_keys {' '.join(cmd)}: exit {r.returncode}: {r.stdout}{r.stderr}")
-    return ks
+    """The keystore the copied hil.yaml points at (tmp/keystore), made here so that the
+    depth sensor's force-input grant can be added when the policy lacks it
+    (tests/security/stack_keystore.py); uuv_launch then checks it."""
+    try:
+        return stack_keystore.make([os.path.join(args.bin, "uuv_keys")], args.repo, os.path.join(tmp, "keystore"), tmp)
+    except stack_keystore.KeystoreError as e:
+        raise Failure(str(e))
 
 
 @case

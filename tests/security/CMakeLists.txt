@@ -21,6 +21,14 @@ foreach(_case secured_default refuses opt_out bad_values)
   set_tests_properties(security_launch_${_case} PROPERTIES LABELS "security;launch" TIMEOUT 300
                        SKIP_RETURN_CODE 77)
 endforeach()
+if(UUV_BUILD_DDS)
+  add_test(NAME security_launch_service_open
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/launch_security.py service_open
+                   --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR}
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/launch_service_open --domain 226)
+  set_tests_properties(security_launch_service_open PROPERTIES LABELS "security;launch;dds" TIMEOUT 120
+                       SKIP_RETURN_CODE 77)
+endif()
 
 if(UUV_BUILD_DDS)
   find_package(CLI11 REQUIRED)

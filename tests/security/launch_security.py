@@ -27,6 +27,9 @@ CASE:
                    (sim.yaml) gets no warning
   bad_values       bad `security:` values and a vehicle launch without the key: exit 2, the
                    message names FILE:LINE: security[.field], no service starts
+  service_open     (a real DDS participant: uuv_goal) the deployments' opt-out, $UUV_SECURITY
+                   set but empty (docker/compose*.yaml): the service logs the open-domain
+                   WARNING; with the variable unset it does not
 Exit 0 pass, 1 fail.
 """
 import argparse
@@ -280,13 +283,35 @@ def case_bad_values(a):
           f"vehicle launch without security: exit 2 naming the file and the key (exit {rc}): {out.strip()[:400]}")
 
 
+def case_service_open(a):
+    goal = os.path.join(a.bin, "uuv_goal")
+    if not os.access(goal, os.X_OK):
+        print("SKIPPED: uuv_goal is not built")
+        sys.exit(77)
+    cmd = [goal, "--domain", str(a.domain), "--vehicle-id", "open-check", "--depth", "1", "--timeout", "1",
+           "--profiles", os.path.join(a.repo, "configs", "dds", "profiles.xml")]
+    base = {k: v for k, v in os.environ.items() if not k.startswith("UUV_")}
+    for env, want in ((dict(base, UUV_SECURITY=""), True), (base, False)):
+        r = subprocess.run(cmd, capture_output=True, text=True, timeout=60, env=env)
+        out = r.stdout + r.stderr
+        warn = [l for l in out.splitlines() if "OPEN DDS DOMAIN" in l]
+        what = "UUV_SECURITY empty" if want else "UUV_SECURITY unset"
+        print(f"{what}: exit {r.returncode}\n{out.strip()[-800:]}")
+        if want:
+            check(len(warn) == 1 and COMMAND in warn[0] and f"DOMAIN {a.domain}" in warn[0] and "warn" in warn[0],
+                  f"{what}: the service logs the open-domain warning: {warn}")
+        else:
+            check(not warn, f"{what}: no open-domain warning")
+        check(r.returncode in (0, 1, 3), f"{what}: uuv_goal ran (exit {r.returncode}; no answer expected)")
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("case", choices=("secured_default", "refuses", "opt_out", "bad_values"))
+    ap.add_argument("case", choices=("secured_default", "refuses", "opt_out", "bad_values", "service_open"))
     ap.add_argument("--bin", required=True)
     ap.add_argument("--repo", required=True)
     ap.add_argument("--work", required=True)
-    ap.add_argument("--domain", type=int, default=219)
+    ap.add_argument("--domain", type=int, default=220)  # the stub cases use no DDS
     a = ap.parse_args()
     a.bin, a.repo, a.work = os.path.abspath(a.bin), os.path.abspath(a.repo), os.path.abspath(a.work)
     for p in ("uuv_launch", "uuv_keys"):

@@ -48,6 +48,12 @@ TEST(LaunchSwap, VehicleSimAndVehicleDifferByOneServiceEach) {
   EXPECT_EQ(sim.vehicle_file, hw.vehicle_file);
   EXPECT_EQ(sim.profiles_file, hw.profiles_file);
   EXPECT_EQ(sim.stop_when, hw.stop_when);
+  // AND both are secured alike: the same keystore, made when missing
+  EXPECT_EQ(hw.security_mode, config::SecurityMode::Required);
+  EXPECT_EQ(sim.security_mode, hw.security_mode);
+  EXPECT_EQ(sim.security_dir, hw.security_dir);
+  EXPECT_TRUE(hw.create_keystore);
+  EXPECT_EQ(sim.create_keystore, hw.create_keystore);
   // AND removing plant_simulator from one and thruster_driver + depth_sensor from the other
   // leaves identical service lists (names, executables, arguments, order)
   ASSERT_NE(sim.find_service("plant_simulator"), nullptr);
