@@ -419,8 +419,8 @@ int main(int argc, char** argv) {
   bool insecure_open_domain = false;
   auto* keystore_opt = app.add_option(
       "--keystore", keystore,
-      "secure the launch with this DDS-Security keystore (made when missing) instead of the "
-      "launch file's security.keystore");
+      "secure the launch with this DDS-Security keystore instead of the launch file's "
+      "security.keystore (made when missing, unless the file says security.create: false)");
   app.add_flag("--insecure-open-domain", insecure_open_domain,
                "run a secured launch on an OPEN DDS domain: no authentication, access control or "
                "encryption, any participant on the domain can command the thrusters (a WARNING "
