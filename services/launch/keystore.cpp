@@ -104,6 +104,10 @@ KeystoreReport prepare_keystore(const config::LaunchSpec& spec, const std::strin
   };
 
   std::error_code ec;
+  if (fs::exists(ks, ec) && !fs::is_directory(ks, ec)) {
+    rep.error = where + ks + " is not a directory (a keystore is one: uuv_keys init DIR)";
+    return rep;
+  }
   const bool is_keystore = fs::exists(fs::path(ks) / "governance.p7s", ec);
   if (!is_keystore) {
     if (!spec.create_keystore) {

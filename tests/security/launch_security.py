@@ -18,9 +18,9 @@ CASE:
                    vehicle_sim.yaml and topside.yaml as shipped are secured too (topside does
                    not make a keystore: create false)
   refuses          the launch starts no service and exits 1 with FILE:LINE: security.keystore
-                   named when the keystore cannot be made (a non-empty directory that is no
-                   keystore), when it fails its check (a key readable by others), when it is
-                   missing and create is false
+                   (or --keystore) named when the keystore cannot be made (a non-empty
+                   directory that is no keystore, a file), when it fails its check (a key
+                   readable by others), when it is missing and create is false
   opt_out          --insecure-open-domain and `security: {mode: open}`: a WARNING at every
                    start saying that any participant can command the thrusters, the services
                    get no UUV_SECURITY (not even the launcher's own); a launch without the key
@@ -214,6 +214,11 @@ def case_refuses(a):
     shutil.rmtree(ks)
     expect_refusal(a, bin_dir, nocreate, "missing keystore, create: false", "security.create is false")
     check(not os.path.exists(ks), "create: false makes no keystore")
+    # a file where the keystore should be
+    afile = os.path.join(a.work, "a_file")
+    open(afile, "w").close()
+    expect_refusal(a, bin_dir, path, "--keystore that is a file", f"--keystore: {afile} is not a directory",
+                   "--keystore", afile)
     # --keystore names itself as the origin
     bad = os.path.join(a.work, "not_a_keystore")
     os.makedirs(bad)
