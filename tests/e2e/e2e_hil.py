@@ -8,7 +8,8 @@ bridge and the pressure sensor on pseudo-terminals around the simulator's plant)
 
 Cases:
   hil_launch_mission   configs/launch/hil.yaml with uuv_launch (paths moved into the test
-                       directory): the demo mission completes, every leg bounded (LEG_BOUND_M), the
+                       directory; secured as shipped, the launcher makes the keystore there):
+                       the demo mission completes, every leg bounded (LEG_BOUND_M), the
                        ESC line shows only neutral pulses until the driver reported armed.
   hil_driver_killed    the driver is killed (SIGKILL) mid-dive: the emulated ESCs go neutral
                        (0 N) within two deadlines of the last $PWM sentence and stay neutral.
@@ -25,6 +26,8 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from e2e import Failure, Stack, check, run_cases, read_csv  # noqa: E402
 from hil_truth import truth  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "security"))
+import stack_keystore  # noqa: E402
 
 CASES = {}
 # Every leg's TRUE tracking error — max |z - z_d| of the emulator's plant depth (the water,
@@ -66,6 +69,8 @@ def hil_launch_file(args, tmp):
         ("/tmp/uuv-hil-", os.path.join(tmp, "dev-")),
         ('--mission, "${mission}"]', f'--mission, "${{mission}}", --report, "{tmp}/mission.json"]'),
         ("--pwm-log,", f'--trace, "{tmp}/emulator_trace.csv", --pwm-log,'),
+        # secured as shipped; the launcher makes the keystore in tmp instead of the repository
+        ("keystore: ../../keystore", f"keystore: {tmp}/keystore"),
     ]
     for a, b in subs:
         check(a in text, f"hil.yaml contains '{a}'")
@@ -98,10 +103,21 @@ def pulses(row):
     return [int(v) for k, v in row.items() if k.startswith("us_")]
 
 
+def hil_keystore(args, tmp):
+    """The keystore the copied hil.yaml points at (tmp/keystore), made here so that the
+    depth sensor's force-input grant can be added when the policy lacks it
+    (tests/security/stack_keystore.py); uuv_launch then checks it."""
+    try:
+        return stack_keystore.make([os.path.join(args.bin, "uuv_keys")], args.repo, os.path.join(tmp, "keystore"), tmp)
+    except stack_keystore.KeystoreError as e:
+        raise Failure(str(e))
+
+
 @case
 def hil_launch_mission(args, tmp):
     """uuv_launch hil.yaml: the demo mission completes, legs within LEG_BOUND_M, arming before thrust."""
     launch = hil_launch_file(args, tmp)
+    hil_keystore(args, tmp)  # where the launch file's keystore now points: checked, not made
     log_path = os.path.join(tmp, "launch.log")
     with open(log_path, "wb") as log:
         p = subprocess.Popen([os.path.join(args.bin, "uuv_launch"), launch, "--bin-dir", args.bin,
