@@ -11,7 +11,9 @@ records what happened, and per trial the figures are taken from that recording:
 
   failsafe_ms   fault -> the failsafe the README promises for that process, on DDS data:
                   controller          simulator/driver neutral thrust (uuv/thruster_status.neutral)
-                  trajectory_generator  controller HOLD (the plan flown to its end)
+                  trajectory_generator  none needed: the controller flies the plan on (HOLD, the
+                                        plan flown to its end, only after the 3 s participant
+                                        lease; the outages here are shorter)
                   plant_simulator, depth_sensor  controller FAILSAFE_NO_STATE
                   mission_planner     kill: the launch stops (stop_when); stop: none needed
                   recorder            none needed (the dive does not depend on it)
@@ -230,7 +232,7 @@ def analyse(trial, data):
         fs = first(cmds, tf, lambda r: r["mode"] == "FAILSAFE_NO_STATE")
     if p in ("mission_planner", "plant_simulator") and trial["fault"] == "kill":
         fs = trial.get("t_launch_end_ns")  # the launch stops: stop_when / a required service died
-    trial["failsafe"] = {"controller": "neutral thrust", "trajectory_generator": "HOLD (the plan flown to its end)",
+    trial["failsafe"] = {"controller": "neutral thrust", "trajectory_generator": "none needed (the plan flies on; HOLD after the 3 s participant lease)",
                          "plant_simulator": "launch stops (required)" if trial["fault"] == "kill" else "FAILSAFE_NO_STATE",
                          "depth_sensor": "FAILSAFE_NO_STATE",
                          "mission_planner": "launch stops" if trial["fault"] == "kill" else "none needed",
@@ -270,7 +272,9 @@ def promised(trial):
     """Did the trial do what the README promises? (failsafe seen, recovered, outcomes)"""
     p, f = trial["proc"], trial["fault"]
     why = []
-    needs_fs = p in ("controller", "trajectory_generator", "plant_simulator", "depth_sensor") or \
+    # The generator is off the per-period path: an outage shorter than the participant lease
+    # (3 s; STOP_S and a restart are shorter) needs no failsafe, the controller flies the plan on.
+    needs_fs = p in ("controller", "plant_simulator", "depth_sensor") or \
         (p == "mission_planner" and f == "kill")
     if needs_fs and trial["failsafe_ms"] is None:
         why.append("no failsafe")
