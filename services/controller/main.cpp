@@ -141,7 +141,8 @@ class Controller : service::ServiceBase {
 
   void apply_generator_liveliness() {
     const bool seen = plan_writers_seen_.load();
-    const bool gone = plan_writers_matched_.load() <= 0 || plan_writers_alive_.load() <= 0;
+    // Alive -1: no liveliness change reported yet (a matched writer counts as alive).
+    const bool gone = plan_writers_matched_.load() <= 0 || plan_writers_alive_.load() == 0;
     const bool lost = seen && gone;
     if (lost == ctl_.generator_lost()) return;
     ctl_.set_generator_lost(lost);
@@ -187,7 +188,6 @@ class Controller : service::ServiceBase {
         ctx_.log->debug("plan {} for goal {} starts at t = {:.3f} s", p.plan_id, p.newest().goal_id,
                         stack::to_s(p.newest().start_ns));
     }
-    if (plan_writers_alive_.load() <= 0 && plan_writers_seen_.load()) plan_writers_alive_.store(1);
     apply_generator_liveliness();
     drain();
   }
@@ -361,7 +361,7 @@ class Controller : service::ServiceBase {
   guard::Envelope envelope_;
   guard::RejectLog plan_reject_log_{1'000'000'000};
   std::atomic<int> plan_writers_matched_{0};
-  std::atomic<int> plan_writers_alive_{0};
+  std::atomic<int> plan_writers_alive_{-1};
   std::atomic<bool> plan_writers_seen_{false};
   std::mutex mu_;  ///< the core and everything below
   std::vector<msg::VehicleState> state_buf_;
