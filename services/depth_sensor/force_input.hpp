@@ -49,7 +49,10 @@ class ForceInput {
     st.deadline = dds::kNoDeadline;
     st.history_depth = 64;
     status_sub_.emplace(p, st);
-    cmd_buf_.reserve(256), status_buf_.reserve(64), meta_.reserve(256), events_.reserve(320);
+    cmd_buf_.reserve(256);
+    status_buf_.reserve(64);
+    meta_.reserve(256);
+    events_.reserve(320);
   }
 
   bool enabled() const { return cmd_sub_.has_value(); }
@@ -74,7 +77,8 @@ class ForceInput {
   /// Appends the accepted commands and the statuses of this vehicle since the last call.
   void take() {
     if (!cmd_sub_) return;
-    cmd_buf_.clear(), meta_.clear();
+    cmd_buf_.clear();
+    meta_.clear();
     cmd_sub_->take_all(cmd_buf_, meta_);
     for (std::size_t i = 0; i < cmd_buf_.size(); ++i) {
       if (cmd_buf_[i].vehicle_id() != ctx_.vehicle_id) continue;
@@ -82,7 +86,8 @@ class ForceInput {
       if (cmd_in_.check(c, meta_[i], service::wall_ns(), *ctx_.log) != service::Input::kAccepted) continue;
       events_.push_back({received(meta_[i]), false, {}, c.heave_force_n});
     }
-    status_buf_.clear(), meta_.clear();
+    status_buf_.clear();
+    meta_.clear();
     status_sub_->take_all(status_buf_, meta_);
     for (std::size_t i = 0; i < status_buf_.size(); ++i) {
       if (status_buf_[i].vehicle_id() != ctx_.vehicle_id) continue;

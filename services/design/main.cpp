@@ -129,7 +129,10 @@ int main(int argc, char** argv) {
   traj_cmd->add_option("--csv", traj_csv, "output file ('-' = stdout)")->required();
 
   PlanArgs sim_args;
-  double sim_unc = 0.0, sim_dt = 0.001, sim_duration = -1.0, sim_dist = NAN;
+  double sim_unc = 0.0;
+  double sim_dt = 0.001;
+  double sim_duration = -1.0;
+  double sim_dist = NAN;
   std::string sim_csv;
   auto* sim_cmd = app.add_subcommand("simulate", "closed loop: controller + plant (Ch. 6)");
   add_common(sim_cmd, common);

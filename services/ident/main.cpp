@@ -81,7 +81,12 @@ bool write_plot(const std::string& dir, const ident::Estimate& e, json& j, std::
 
 int main(int argc, char** argv) {
   CLI::App app{"uuv_ident: identify a, b, N of a vehicle from a uuv_bag recording and write a vehicle file"};
-  std::string recording, vehicle_id, guess_file, output, plot_dir, force_src = "auto";
+  std::string recording;
+  std::string vehicle_id;
+  std::string guess_file;
+  std::string output;
+  std::string plot_dir;
+  std::string force_src = "auto";
   bool json_out = false, no_path = false;
   ident::EstimatorOptions eo;
   ident::EstimatorOptions::MeasurementPath path;

@@ -17,10 +17,22 @@ const char* kStatus = "uuv/thruster_status";
 const char* kCommand = "uuv/thrust_command";
 
 bool number(const mcap::cdr::Value& v, double& out) {
-  if (const auto* d = std::get_if<double>(&v)) return out = *d, true;
-  if (const auto* i = std::get_if<std::int64_t>(&v)) return out = static_cast<double>(*i), true;
-  if (const auto* u = std::get_if<std::uint64_t>(&v)) return out = static_cast<double>(*u), true;
-  if (const auto* b = std::get_if<bool>(&v)) return out = *b ? 1.0 : 0.0, true;
+  if (const auto* d = std::get_if<double>(&v)) {
+    out = *d;
+    return true;
+  }
+  if (const auto* i = std::get_if<std::int64_t>(&v)) {
+    out = static_cast<double>(*i);
+    return true;
+  }
+  if (const auto* u = std::get_if<std::uint64_t>(&v)) {
+    out = static_cast<double>(*u);
+    return true;
+  }
+  if (const auto* b = std::get_if<bool>(&v)) {
+    out = *b ? 1.0 : 0.0;
+    return true;
+  }
   return false;
 }
 
@@ -107,7 +119,13 @@ bool read_recording(const std::string& path, const std::string& vid, ForceSource
     }
     std::string id;
     Row row;
-    double stamp = NAN, depth = NAN, vel = NAN, force = NAN, applied = NAN, neutral = 0, commanded = NAN;
+    double stamp = NAN;
+    double depth = NAN;
+    double vel = NAN;
+    double force = NAN;
+    double applied = NAN;
+    double neutral = 0;
+    double commanded = NAN;
     for (const auto& f : res.fields) {
       if (f.path == "vehicle_id") {
         if (const auto* s = std::get_if<std::string>(&f.value)) id = *s;

@@ -26,7 +26,10 @@ enum class ForceSource { Auto, Status, Command };
 struct RecordingInfo {
   std::string index;               ///< "indexed" or "scanned (...)"
   std::set<std::string> vehicles;  ///< vehicle ids seen on the state/force topics
-  std::uint64_t states = 0, statuses = 0, commands = 0, undecodable = 0;
+  std::uint64_t states = 0;
+  std::uint64_t statuses = 0;
+  std::uint64_t commands = 0;
+  std::uint64_t undecodable = 0;
   std::string force_topic;         ///< the topic the force came from
   double t0_ns = 0;
   std::vector<std::string> warnings;

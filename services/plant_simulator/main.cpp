@@ -119,13 +119,20 @@ class Simulator {
         if (cmd_sub_.wait(std::chrono::nanoseconds(std::min<Nanos>(due - t, 100'000'000)))) drain(service::wall_ns());
       }
       if (dds::shutdown_requested()) break;
-      if (const auto c = veh_.catch_up(now())) coasted_ += c, ++overruns_;  // the water moves on
+      if (const auto c = veh_.catch_up(now())) {  // the water moves on
+        coasted_ += c;
+        ++overruns_;
+      }
       drain(service::wall_ns());
     } while (step(k, mono_ns()));
     return 0;
   }
 
-  void take() { cmds_.clear(), meta_.clear(), cmd_sub_.take_all(cmds_, meta_); }
+  void take() {
+    cmds_.clear();
+    meta_.clear();
+    cmd_sub_.take_all(cmds_, meta_);
+  }
 
   void drain(Nanos guard_ns) {
     take();
@@ -181,29 +188,36 @@ class Simulator {
       if (dds::shutdown_requested()) break;
       const Nanos now = mono_ns();
       const std::uint64_t k = run_.step();
-      if (k != seen) stall_.progress(run_.progress_ns()), seen = k;
+      if (k != seen) {
+        stall_.progress(run_.progress_ns());
+        seen = k;
+      }
       if (k == 0) {  // poll(): kWait once state 0 is answered
         std::lock_guard<std::mutex> lock(run_.mu);
         const auto a = wait_.poll(now);
         if (a == vehicle::LockstepWait::Action::kRepublish) publish_state();
         if (a != vehicle::LockstepWait::Action::kStartupTimeout) continue;
         log_startup_timeout(*ctx_.log, o_.startup_timeout_s, ctx_.vehicle_id, ctx_.domain_id);
-        return run_.stop(1), 1;
+        run_.stop(1);
+        return 1;
       }
       if (stalled(*ctx_.log, stall_, now, k, o_.step_timeout_s)) {
         std::lock_guard<std::mutex> lock(run_.mu);
-        return run_.stop(1), 1;
+        run_.stop(1);
+        return 1;
       }
     }
     std::lock_guard<std::mutex> lock(run_.mu);
-    return run_.stop(0), 0;
+    run_.stop(0);
+    return 0;
   }
 
   void finish() {
     std::lock_guard<std::mutex> lock(run_.mu);  // the listener is out (and stays out)
     run_.stepping = false;
     trace_.close();
-    cmd_in_.report(report_), report_["coasted_periods"] = coasted_;
+    cmd_in_.report(report_);
+    report_["coasted_periods"] = coasted_;
     write_outputs(report_, *ctx_.log, ctx_.report_file, veh_, ctx_.rate_hz, latency_,
                   {cmd_in_.received(), stall_.warnings(), overruns_, state_pub_.offered_deadline_missed(),
                    cmd_sub_.requested_deadline_missed()},
@@ -231,7 +245,9 @@ class Simulator {
   AnswerLatency latency_;
   StepTimes steps_;
   TraceFile trace_;
-  std::uint64_t overruns_ = 0, k_ = 0, coasted_ = 0;  ///< k_: lockstep, the step waited for
+  std::uint64_t overruns_ = 0;
+  std::uint64_t k_ = 0;  ///< lockstep: the step waited for
+  std::uint64_t coasted_ = 0;
 };
 
 }  // namespace

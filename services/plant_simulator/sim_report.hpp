@@ -33,7 +33,10 @@ inline void write_outputs(service::Report& rep, spdlog::logger& log, const std::
   rep["steps"] = veh.k();
   rep["sim_time_s"] = static_cast<double>(veh.k()) / rate_hz;
   rep["latency_us"] = latency.to_json();
-  if (steps != nullptr) rep["step_us"] = steps->step_json(), rep["state_write_us"] = steps->write_json();
+  if (steps != nullptr) {
+    rep["step_us"] = steps->step_json();
+    rep["state_write_us"] = steps->write_json();
+  }
   rep["deadline_missed_offered"] = c.deadline_offered;
   rep["deadline_missed_requested"] = c.deadline_requested;
   rep.deadline_misses(c.deadline_offered + c.deadline_requested);

@@ -133,8 +133,10 @@ int run_driver(service::Context& ctx, const Options& o) {
       if (commands[i].vehicle_id() != ctx.vehicle_id) continue;  // no allocation
       const Nanos stamp = commands[i].stamp_ns();
       const Nanos now = !lockstep ? service::wall_ns() : accepted_any ? clock.now() : stamp;
-      if (cmd_in.offer(commands[i], meta[i], now, mono_ns(), *ctx.log).ok && lockstep)
-        clock.on_state(stamp), accepted_any = true;
+      if (cmd_in.offer(commands[i], meta[i], now, mono_ns(), *ctx.log).ok && lockstep) {
+        clock.on_state(stamp);
+        accepted_any = true;
+      }
     }
     stack::ThrusterStatusSample st;
     if (thrust.tick(mono_ns(), service::wall_ns(), st)) {

@@ -224,7 +224,11 @@ int run(service::Context& ctx, Options o) {
   const auto elapsed = [&] { return std::chrono::duration<double>(SteadyClock::now() - start).count(); };
   const std::uint64_t limit =
       o.duration_s > 0 ? static_cast<std::uint64_t>(std::floor(o.duration_s * o.step_rate_hz + 1e-9)) : 0;
-  std::uint64_t k = 0, sentences = 0, dropped = 0, overruns = 0, neutral_steps = 0;
+  std::uint64_t k = 0;
+  std::uint64_t sentences = 0;
+  std::uint64_t dropped = 0;
+  std::uint64_t overruns = 0;
+  std::uint64_t neutral_steps = 0;
   bool was_timed_out = false;
   double max_depth = plant->depth_m();
   char buf[1024];

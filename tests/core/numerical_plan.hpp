@@ -9,7 +9,10 @@
 namespace uuv::testing {
 
 struct NumericalPlan {
-  double t_switch = 0, v_switch = 0, z_switch = 0, te = 0;
+  double t_switch = 0;
+  double v_switch = 0;
+  double z_switch = 0;
+  double te = 0;
 };
 
 inline double numerical_accel(double a, double b, double N, double u, double v) {
@@ -72,7 +75,11 @@ inline NumericalPlan numerical_descent(double a, double b, double N, double u1, 
     tb = v > 0 ? numerical_brake(a, b, N, u1, h, z, v, tol) : 0.0;
     return z;
   };
-  double lo = 0, hi = 1.0, vs = 0, zs = 0, tb = 0;
+  double lo = 0;
+  double hi = 1.0;
+  double vs = 0;
+  double zs = 0;
+  double tb = 0;
   while (stop_at(hi, vs, zs, tb) < L) hi *= 2;
   while (hi - lo > tol) {
     const double mid = 0.5 * (lo + hi);

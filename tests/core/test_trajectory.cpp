@@ -73,7 +73,11 @@ TEST(SeedSimulations, PlanIITwoMetres) {
 
 // The closed-form Plan II equals Eqs. 77-84 written out literally.
 TEST(PlanII, MatchesEquations77To84) {
-  const double a = 89, b = 52, f2 = 52, f1 = -51, ze = 2;
+  const double a = 89;
+  const double b = 52;
+  const double f2 = 52;
+  const double f1 = -51;
+  const double ze = 2;
   const double gamma = f2 / -f1;                                    // Eq. 77
   const double h = std::exp(2 * b / a * (ze + a / b * std::log(2)));  // Eq. 78 with c1=0, c2=-a/b ln2
   const double n = (gamma + 0.5 * h - 1) / (gamma + 1);             // Eq. 81

@@ -60,7 +60,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     uuv::mcap::Reader r;
     if (!r.open(out)) uuv::fuzz::finding("mcap recover", "recovered copy does not open: " + r.error());
     std::uint64_t n = 0;
-    if (!r.read_messages([&](const uuv::mcap::MessageView&) { return ++n, true; }))
+    const auto count = [&](const uuv::mcap::MessageView&) {
+      ++n;
+      return true;
+    };
+    if (!r.read_messages(count))
       uuv::fuzz::finding("mcap recover", "recovered copy does not read: " + r.error());
     if (n != res.messages)
       uuv::fuzz::finding("mcap recover", "recovered copy holds " + std::to_string(n) + " messages, recover() wrote " +

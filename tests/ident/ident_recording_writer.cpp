@@ -130,7 +130,11 @@ int usage() {
 int main(int argc, char** argv) {
   using namespace uuv;
   if (argc < 2) return usage();
-  std::string out = argv[1], vehicle_file, mission_file, id = "auv1", other;
+  std::string out = argv[1];
+  std::string vehicle_file;
+  std::string mission_file;
+  std::string id = "auv1";
+  std::string other;
   bool hold_only = false, status = true;
   std::uint64_t seed = 1;
   double truncate = 1.0, duration = 0.0;

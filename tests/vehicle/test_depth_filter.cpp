@@ -18,7 +18,10 @@ struct Truth {
 /// hold, min-jerk ascent to 1 m over 26..34 s, hold to 50 s.
 Truth dive(double t) {
   struct Seg {
-    double t0, t1, z0, z1;
+    double t0;
+    double t1;
+    double z0;
+    double z1;
   };
   const Seg segs[] = {{3.0, 11.0, 0.5, 4.0}, {26.0, 34.0, 4.0, 1.0}};
   Truth x{0.5, 0, 0};

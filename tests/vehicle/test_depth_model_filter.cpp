@@ -29,7 +29,10 @@ DepthFilterParams model_params() {
 
 /// The plant, independently of the filter: a z'' + b z'|z'| + N = u + d, RK4 step h.
 struct Plant {
-  double a = kA, b = kB, N = kN, d = 0;
+  double a = kA;
+  double b = kB;
+  double N = kN;
+  double d = 0;
   double z = 5.0, v = 0.0;
   double acc(double vv, double u) const { return (u + d - b * vv * std::fabs(vv) - N) / a; }
   void step(double u, double h) {
@@ -43,13 +46,23 @@ struct Plant {
 };
 
 struct Errors {
-  double z_rms = 0, v_rms = 0, z_max = 0, v_max = 0, beta_last = 0;
+  double z_rms = 0;
+  double v_rms = 0;
+  double z_max = 0;
+  double v_max = 0;
+  double beta_last = 0;
   int n = 0;
   void add(double ez, double ev) {
-    z_rms += ez * ez, v_rms += ev * ev, ++n;
-    z_max = std::max(z_max, std::fabs(ez)), v_max = std::max(v_max, std::fabs(ev));
+    z_rms += ez * ez;
+    v_rms += ev * ev;
+    ++n;
+    z_max = std::max(z_max, std::fabs(ez));
+    v_max = std::max(v_max, std::fabs(ev));
   }
-  void finish() { z_rms = std::sqrt(z_rms / n), v_rms = std::sqrt(v_rms / n); }
+  void finish() {
+    z_rms = std::sqrt(z_rms / n);
+    v_rms = std::sqrt(v_rms / n);
+  }
 };
 
 struct DiveErrors {
@@ -163,7 +176,10 @@ TEST(DepthModelFilter, BiasConvergesToTheDisturbance) {
       if ((2 * i) % 25 <= 1) {  // 80 Hz
         f.predict_to(i * 0.001);
         f.update(p.z + 0.002 * normal(rng));
-        if (i > 10000) beta_sum += f.bias_mps2(), ++n;
+        if (i > 10000) {
+          beta_sum += f.bias_mps2();
+          ++n;
+        }
       }
     }
     // Averaged over the last 10 s (one estimate wanders by ~0.015 m/s^2 = 1.3 N).
@@ -191,7 +207,12 @@ TEST(DepthModelFilter, TheWaterSurfaceIsPartOfTheModel) {
   DepthFilter fs(with), fn(without);
   std::mt19937_64 rng(11);
   std::normal_distribution<double> normal(0.0, 0.002);
-  double z = z_float, v = 0, beta_s = NAN, beta_n = NAN, ev_s = 0, ev_n = 0;
+  double z = z_float;
+  double v = 0;
+  double beta_s = NAN;
+  double beta_n = NAN;
+  double ev_s = 0;
+  double ev_n = 0;
   int n = 0;
   for (int i = 0; i <= 6000; ++i) {
     const double t = i * 0.001, u = t < 2.0 ? 0.0 : 58.0;
@@ -213,13 +234,25 @@ TEST(DepthModelFilter, TheWaterSurfaceIsPartOfTheModel) {
     if (i % 10 == 0 && t > 1.0) {
       fs.predict_to(t);
       fn.predict_to(t);
-      if (i == 1900) beta_s = fs.bias_mps2(), beta_n = fn.bias_mps2();  // floating
-      if (t > 2.0 && t < 3.0) ev_s += std::pow(fs.velocity_mps() - v, 2), ev_n += std::pow(fn.velocity_mps() - v, 2), ++n;
+      if (i == 1900) {  // floating
+        beta_s = fs.bias_mps2();
+        beta_n = fn.bias_mps2();
+      }
+      if (t > 2.0 && t < 3.0) {
+        ev_s += std::pow(fs.velocity_mps() - v, 2);
+        ev_n += std::pow(fn.velocity_mps() - v, 2);
+        ++n;
+      }
     }
     const double dt = 0.001;  // RK4
-    const double k1z = v, k1v = acc(z, v, u), k2z = v + dt / 2 * k1v, k2v = acc(z + dt / 2 * k1z, k2z, u);
-    const double k3z = v + dt / 2 * k2v, k3v = acc(z + dt / 2 * k2z, k3z, u), k4z = v + dt * k3v,
-                 k4v = acc(z + dt * k3z, k4z, u);
+    const double k1z = v;
+    const double k1v = acc(z, v, u);
+    const double k2z = v + dt / 2 * k1v;
+    const double k2v = acc(z + dt / 2 * k1z, k2z, u);
+    const double k3z = v + dt / 2 * k2v;
+    const double k3v = acc(z + dt / 2 * k2z, k3z, u);
+    const double k4z = v + dt * k3v;
+    const double k4v = acc(z + dt * k3z, k4z, u);
     z += dt / 6 * (k1z + 2 * k2z + 2 * k3z + k4z);
     v += dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
   }
@@ -242,8 +275,12 @@ TEST(DepthModelFilter, WithoutAForceItIsTheConstantAccelerationFilter) {
   std::normal_distribution<double> normal(0.0, 0.002);
   for (DepthFilter* f : {&with_model, &without}) f->init(0.0, 1.0);
   for (int i = 1; i < 500; ++i) {
-    const double t = i * 0.0125, y = 1.0 + 0.1 * t + normal(rng);
-    for (DepthFilter* f : {&with_model, &without}) f->predict_to(t), f->update(y);
+    const double t = i * 0.0125;
+    const double y = 1.0 + 0.1 * t + normal(rng);
+    for (DepthFilter* f : {&with_model, &without}) {
+      f->predict_to(t);
+      f->update(y);
+    }
     ASSERT_EQ(with_model.state(), without.state()) << i;
     ASSERT_EQ(with_model.accel_mps2(), without.accel_mps2()) << i;
   }

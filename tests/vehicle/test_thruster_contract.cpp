@@ -313,7 +313,10 @@ TEST(SimVehicle, RealtimeCatchUpCoastsThroughMissedPeriods) {
     s.tick(t, t);
     s.advance();
   };
-  for (int k = 0; k < 10; ++k) step(late, 40.0), step(ontime, 40.0);
+  for (int k = 0; k < 10; ++k) {
+    step(late, 40.0);
+    step(ontime, 40.0);
+  }
   EXPECT_EQ(late.catch_up(late.stamp(late.k()) + 3 * kMs), 0u) << "not late: nothing to coast";
   const Nanos now = late.stamp(late.k()) + 55 * kMs;  // 5.5 periods after the state of step 10
   EXPECT_EQ(late.catch_up(now), 4u);

@@ -59,7 +59,10 @@ void DepthFilter::predict_to(double t_s) {
   if (model_ && t_s - force_t_ > p_.model.force_timeout_s) {
     // The force expired at force_t_ + timeout: the model up to then, constant acceleration after.
     const double t_exp = force_t_ + p_.model.force_timeout_s;
-    if (t_exp > t_) predict_model(t_exp - t_), t_ = t_exp;
+    if (t_exp > t_) {
+      predict_model(t_exp - t_);
+      t_ = t_exp;
+    }
     change_variables(false);
     model_ = false;
     ++exits_;

@@ -8,9 +8,10 @@
 namespace uuv::vehicle {
 namespace {
 
-std::string validated(const EscBridgeParams& p) {
+// The parameters themselves once they are valid: p_ is built from valid ones only.
+EscBridgeParams validated(EscBridgeParams p) {
   if (std::string why = p.validate(); !why.empty()) throw std::invalid_argument(why);
-  return {};
+  return p;
 }
 
 }  // namespace
@@ -26,7 +27,7 @@ std::string EscBridgeParams::validate() const {
 }
 
 EscBridgeEmulation::EscBridgeEmulation(EscBridgeParams p)
-    : p_((validated(p), std::move(p))), curve_(p_.curve), last_frame_s_(NAN) {
+    : p_(validated(std::move(p))), curve_(p_.curve), last_frame_s_(NAN) {
   set_neutral();
 }
 

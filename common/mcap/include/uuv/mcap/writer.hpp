@@ -98,7 +98,10 @@ class Writer {
     std::map<std::uint16_t, std::vector<std::pair<std::uint64_t, std::uint64_t>>> index;
   };
   struct ChunkIndexEntry {
-    std::uint64_t start_time, end_time, chunk_start_offset, chunk_length;
+    std::uint64_t start_time;
+    std::uint64_t end_time;
+    std::uint64_t chunk_start_offset;
+    std::uint64_t chunk_length;
     std::map<std::uint16_t, std::uint64_t> message_index_offsets;
     std::uint64_t message_index_length;
     std::string compression;

@@ -77,7 +77,10 @@ class DepthEstimator {
   Invalid invalid_ = Invalid::kStartup;
   int good_streak_ = 0;
   double last_good_s_ = -INFINITY, last_bad_pa_ = NAN, last_z_ = NAN;
-  std::uint64_t readings_ = 0, out_of_range_ = 0, dropouts_ = 0, invalid_events_ = 0;
+  std::uint64_t readings_ = 0;
+  std::uint64_t out_of_range_ = 0;
+  std::uint64_t dropouts_ = 0;
+  std::uint64_t invalid_events_ = 0;
   std::uint64_t invalid_ticks_ = 0;
 };
 

@@ -103,7 +103,11 @@ class SimVehicle {
 
   /// What tick k did (also the trace row: k, t, z, v, a, u, neutral).
   struct Tick {
-    double t_s = 0, depth_m = 0, velocity_mps = 0, accel_mps2 = 0, heave_force_n = 0;
+    double t_s = 0;
+    double depth_m = 0;
+    double velocity_mps = 0;
+    double accel_mps2 = 0;
+    double heave_force_n = 0;
     bool neutral = true;
     Event event = Event::kNone;
     bool status_due = false;

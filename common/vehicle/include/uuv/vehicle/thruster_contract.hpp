@@ -196,7 +196,10 @@ class ThrusterContract {
   Nanos start_ns_ = 0, last_cmd_ns_ = 0;
   double commanded_ = 0;
   std::uint64_t last_seq_ = 0, applied_seq_ = 0;
-  bool have_cmd_ = false, armed_ = false, ever_active_ = false, nonfinite_reported_ = false;
+  bool have_cmd_ = false;
+  bool armed_ = false;
+  bool ever_active_ = false;
+  bool nonfinite_reported_ = false;
   Lifecycle mode_ = Lifecycle::kDisarmed;
 };
 
@@ -211,7 +214,10 @@ class StatusSchedule {
  private:
   Nanos period_;
   Nanos next_ = 0;
-  bool sent_ = false, armed_ = false, neutral_ = true, saturated_ = false;
+  bool sent_ = false;
+  bool armed_ = false;
+  bool neutral_ = true;
+  bool saturated_ = false;
 };
 
 }  // namespace uuv::vehicle
