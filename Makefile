@@ -4,11 +4,12 @@ BUILD   ?= build
 JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-# Debian packages the build, the tests and the demo need.
+# Debian packages the build, the tests and the demo need (clang, clang-format: the lint tests).
 APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev \
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools python3 python3-matplotlib \
-  iproute2 procps faketime tcpdump docker-compose nlohmann-json3-dev cyclonedds-dev cyclonedds-tools
+  iproute2 procps faketime tcpdump docker-compose nlohmann-json3-dev cyclonedds-dev cyclonedds-tools \
+  clang clang-format
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

@@ -29,3 +29,28 @@ add_subdirectory(guard)
 add_subdirectory(ident)
 add_subdirectory(security)
 add_subdirectory(fuzz)
+
+# Lint (label lint): the committed .clang-format, and no comma operator (clang's -Wcomma over
+# the translation units of compile_commands.json). Both read tools/format_exclude.txt. A
+# missing clang-format / clang++ fails the test with a message saying which package to install.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(UUV_CLANG_FORMAT NAMES clang-format-14 clang-format)
+find_program(UUV_CLANGXX NAMES clang++-14 clang++)
+if(NOT UUV_CLANG_FORMAT)
+  set(UUV_CLANG_FORMAT clang-format)
+endif()
+if(NOT UUV_CLANGXX)
+  set(UUV_CLANGXX clang++)
+endif()
+set(uuv_lint_exclude "${PROJECT_SOURCE_DIR}/tools/format_exclude.txt")
+add_test(NAME lint_format
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_format.py
+                 --source-dir ${PROJECT_SOURCE_DIR} --exclude ${uuv_lint_exclude}
+                 --clang-format ${UUV_CLANG_FORMAT})
+add_test(NAME lint_comma
+         COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check_comma.py
+                 --build-dir ${PROJECT_BINARY_DIR} --source-dir ${PROJECT_SOURCE_DIR}
+                 --exclude ${uuv_lint_exclude} --clang ${UUV_CLANGXX} -j 2)
+set_tests_properties(lint_format PROPERTIES LABELS lint)
+# Two clang processes at a time: ctest -j2 runs nothing else beside it.
+set_tests_properties(lint_comma PROPERTIES LABELS lint PROCESSORS 2 TIMEOUT 1200)
