@@ -71,7 +71,10 @@ int main(int argc, char** argv) {
   const auto period = std::chrono::nanoseconds(static_cast<long>(1e9 / rate));
   uuv::dds::EndpointOptions eo;
   eo.deadline = std::chrono::nanoseconds(static_cast<long>(deadline_periods * static_cast<double>(period.count())));
-  if (lockstep) eo.qos = uuv::dds::QosClass::kPeriodicLockstep, eo.deadline = uuv::dds::kNoDeadline;  // no timer restarts
+  if (lockstep) {
+    eo.qos = uuv::dds::QosClass::kPeriodicLockstep;
+    eo.deadline = uuv::dds::kNoDeadline;  // no timer restarts
+  }
   uuv::dds::EndpointOptions echo_writer = eo;
   if (lockstep) echo_writer.history_depth = 4096;  // written in a listener: never blocks (as the controller)
   uuv::dds::Participant p(uuv::dds::ParticipantOptions{domain, profiles, std::string(uuv::dds::kParticipantProfile), "pingpong-" + role});
