@@ -109,13 +109,15 @@ int main(int argc, char** argv) {
   DepthPlan p;
   DepthPlan::compute(DepthModel{}, ForcePair{-45, 58}, TrajectoryOptions{}, {}, 8.0, p);
   const auto n = uuv::testing::numerical_descent(89, 52, 6, -45, 58, 8.0, 1e-3, 1e-9);
-  std::printf("\nbaseline / closed-form plan (median): %.0fx   |t_e closed - t_e numerical| = %.2e s\n",
-              base / plan, std::fabs(p.end_time() - n.te));
+  std::printf(
+      "\nbaseline / closed-form plan (median): %.0fx   |t_e closed - t_e numerical| = %.2e s\n",
+      base / plan, std::fabs(p.end_time() - n.te));
   const double table_bytes = std::ceil(p.end_time() * 1000.0) * 4 * sizeof(double);
   std::printf("memory: one plan %zu B; 1 kHz table (z,v,a,u) of the 8 m descent %.0f B (%.0fx)\n",
               sizeof(DepthPlan), table_bytes, table_bytes / sizeof(DepthPlan));
   std::printf("targets: plan < 1000 ns: %s; evaluate < 100 ns: %s; ratio >= 1000: %s\n",
-              plan < 1000 ? "met" : "MISSED", med(rep.times_["BM_Evaluate"]) < 100 ? "met" : "MISSED",
+              plan < 1000 ? "met" : "MISSED",
+              med(rep.times_["BM_Evaluate"]) < 100 ? "met" : "MISSED",
               base / plan >= 1000 ? "met" : "MISSED");
   benchmark::Shutdown();
   return 0;

@@ -11,14 +11,13 @@
 // --rate. It prints the steps per wall second and the speed (simulated / wall time): the
 // floor of one loopback round trip per step that bounds the lockstep stack's speed.
 #include <CLI/CLI.hpp>
-
 #include <algorithm>
 #include <atomic>
-#include <optional>
-#include <thread>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <optional>
+#include <thread>
 #include <vector>
 
 #include "uuv/dds/convert.hpp"
@@ -27,7 +26,6 @@
 #include "uuv/dds/signals.hpp"
 #include "uuv/dds/subscriber.hpp"
 #include "uuv/service/realtime.hpp"
-
 
 using Clock = std::chrono::steady_clock;
 
@@ -70,14 +68,17 @@ int main(int argc, char** argv) {
 
   const auto period = std::chrono::nanoseconds(static_cast<long>(1e9 / rate));
   uuv::dds::EndpointOptions eo;
-  eo.deadline = std::chrono::nanoseconds(static_cast<long>(deadline_periods * static_cast<double>(period.count())));
+  eo.deadline = std::chrono::nanoseconds(
+      static_cast<long>(deadline_periods * static_cast<double>(period.count())));
   if (lockstep) {
     eo.qos = uuv::dds::QosClass::kPeriodicLockstep;
     eo.deadline = uuv::dds::kNoDeadline;  // no timer restarts
   }
   uuv::dds::EndpointOptions echo_writer = eo;
-  if (lockstep) echo_writer.history_depth = 4096;  // written in a listener: never blocks (as the controller)
-  uuv::dds::Participant p(uuv::dds::ParticipantOptions{domain, profiles, std::string(uuv::dds::kParticipantProfile), "pingpong-" + role});
+  if (lockstep)
+    echo_writer.history_depth = 4096;  // written in a listener: never blocks (as the controller)
+  uuv::dds::Participant p(uuv::dds::ParticipantOptions{
+      domain, profiles, std::string(uuv::dds::kParticipantProfile), "pingpong-" + role});
 
   if (role == "echo") {
     // Answers each state inside the reader's DDS listener, like the controller's default
@@ -92,7 +93,8 @@ int main(int argc, char** argv) {
     in.emplace(p, eo, [&] {
       if (!ready.load(std::memory_order_acquire)) return;
       eprosima::fastdds::dds::SampleInfo info;
-      while (in->native()->take_next_sample(&st, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      while (in->native()->take_next_sample(&st, &info) ==
+             eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         cmd.vehicle_id(st.vehicle_id());
         cmd.state_seq(st.seq());
@@ -104,7 +106,8 @@ int main(int argc, char** argv) {
     });
     ready.store(true, std::memory_order_release);
     in->listen();
-    while (!uuv::dds::shutdown_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    while (!uuv::dds::shutdown_requested())
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     ready.store(false, std::memory_order_release);
     in.reset();  // detach the listener before what it uses goes
     return 0;
@@ -112,7 +115,8 @@ int main(int argc, char** argv) {
 
   uuv::dds::Publisher<uuv::msg::VehicleState> out(p, eo);
   uuv::dds::Subscriber<uuv::msg::ThrustCommand> in(p, eo);
-  if (!out.wait_for_matched(1, std::chrono::seconds(20)) || !in.wait_for_matched(1, std::chrono::seconds(20))) {
+  if (!out.wait_for_matched(1, std::chrono::seconds(20)) ||
+      !in.wait_for_matched(1, std::chrono::seconds(20))) {
     std::fprintf(stderr, "pingpong: no echo matched within 20 s\n");
     return 1;
   }
@@ -131,14 +135,17 @@ int main(int argc, char** argv) {
   eprosima::fastdds::dds::SampleInfo info;
   constexpr long kWarmup = 10;
   auto drain = [&] {
-    while (in.native()->take_next_sample(&c, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    while (in.native()->take_next_sample(&c, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       const auto now = Clock::now();
       if (!info.valid_data) continue;
       const auto q = static_cast<long>(c.state_seq());
       if (q < 1 || q > n || answered[static_cast<std::size_t>(q)]) continue;
       answered[static_cast<std::size_t>(q)] = 1;
       if (q > kWarmup)
-        rtt_us.push_back(std::chrono::duration<double, std::micro>(now - sent[static_cast<std::size_t>(q)]).count());
+        rtt_us.push_back(
+            std::chrono::duration<double, std::micro>(now - sent[static_cast<std::size_t>(q)])
+                .count());
     }
   };
   auto send = [&](long k) {  // state k (seq k + 1), its send time kept
@@ -161,13 +168,16 @@ int main(int argc, char** argv) {
     }
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     const double p50 = pct(rtt_us, 0.5), p99 = pct(rtt_us, 0.99);
-    std::printf("pingpong lockstep %ld steps in %.3f s: %.0f steps/s, speed %.1fx at %g Hz, rtt p50 %.1f us p99 %.1f us\n",
-                k, wall, static_cast<double>(k) / wall, static_cast<double>(k) / rate / wall, rate, p50, p99);
+    std::printf(
+        "pingpong lockstep %ld steps in %.3f s: %.0f steps/s, speed %.1fx at %g Hz, rtt p50 %.1f "
+        "us p99 %.1f us\n",
+        k, wall, static_cast<double>(k) / wall, static_cast<double>(k) / rate / wall, rate, p50,
+        p99);
     if (!report.empty()) {
       std::ofstream f(report);
       f << "{\"rate_hz\": " << rate << ", \"steps\": " << k << ", \"wall_s\": " << wall
-        << ", \"speed_x\": " << static_cast<double>(k) / rate / wall << ", \"latency_us\": {\"p50\": " << p50
-        << ", \"p99\": " << p99 << "}}\n";
+        << ", \"speed_x\": " << static_cast<double>(k) / rate / wall
+        << ", \"latency_us\": {\"p50\": " << p50 << ", \"p99\": " << p99 << "}}\n";
     }
     return 0;
   }
@@ -176,7 +186,8 @@ int main(int argc, char** argv) {
     next += period;
     send(k);
     while (Clock::now() < next) {
-      if (in.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(next - Clock::now()))) drain();
+      if (in.wait(std::chrono::duration_cast<std::chrono::nanoseconds>(next - Clock::now())))
+        drain();
     }
     drain();
   }
@@ -187,12 +198,14 @@ int main(int argc, char** argv) {
   long lost = 0;
   for (long q = kWarmup + 1; q <= n; ++q) lost += answered[static_cast<std::size_t>(q)] ? 0 : 1;
   const double p50 = pct(rtt_us, 0.5), p99 = pct(rtt_us, 0.99), mx = pct(rtt_us, 1.0);
-  std::printf("pingpong %g Hz %g s: rtt p50 %.1f us  p99 %.1f us  max %.1f us  (%zu samples, %ld lost)\n",
-              rate, duration, p50, p99, mx, rtt_us.size(), lost);
+  std::printf(
+      "pingpong %g Hz %g s: rtt p50 %.1f us  p99 %.1f us  max %.1f us  (%zu samples, %ld lost)\n",
+      rate, duration, p50, p99, mx, rtt_us.size(), lost);
   if (!report.empty()) {
     std::ofstream f(report);
     f << "{\"rate_hz\": " << rate << ", \"latency_us\": {\"p50\": " << p50 << ", \"p99\": " << p99
-      << ", \"max\": " << mx << ", \"count\": " << rtt_us.size() << "}, \"lost\": " << lost << "}\n";
+      << ", \"max\": " << mx << ", \"count\": " << rtt_us.size() << "}, \"lost\": " << lost
+      << "}\n";
   }
   return 0;
 }

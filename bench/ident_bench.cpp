@@ -10,13 +10,12 @@
 // writer (bench_ident_writer = tests/ident/ident_recording_writer --duration 120). Its time is
 // wall time (real time); counter uuv_ident_cpu_ms = the child's own CPU time (user + sys).
 #include <benchmark/benchmark.h>
-
-#include <cstdio>
-#include <cstdlib>
 #include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -39,7 +38,8 @@ const Fixture& fixture() {
   static const Fixture f = [] {
     Fixture x;
     x.v = config::load_vehicle(std::string(UUV_SOURCE_DIR) + "/configs/vehicles/seamor.yaml");
-    const auto m = config::load_mission(std::string(UUV_SOURCE_DIR) + "/configs/missions/identify.yaml");
+    const auto m =
+        config::load_mission(std::string(UUV_SOURCE_DIR) + "/configs/missions/identify.yaml");
     std::vector<ident::Leg> legs;
     for (const auto& l : m.legs) {
       ident::Leg g;
@@ -59,7 +59,8 @@ const Fixture& fixture() {
     x.rec = ident::to_record(d);
     const std::size_t n = 12001;  // 120 s at 100 Hz
     if (x.rec.t_s.size() > n) {
-      for (auto* c : {&x.rec.t_s, &x.rec.depth_m, &x.rec.velocity_mps, &x.rec.force_t_s, &x.rec.force_n})
+      for (auto* c :
+           {&x.rec.t_s, &x.rec.depth_m, &x.rec.velocity_mps, &x.rec.force_t_s, &x.rec.force_n})
         c->resize(n);
     }
     return x;
@@ -109,7 +110,8 @@ const std::string& cli_dir() {
     if (mkdtemp(g_cli_dir) == nullptr) return std::string();
     const std::string dir(g_cli_dir);
     const std::string cmd = std::string(UUV_IDENT_WRITER_EXE) + " " + dir + "/rec.mcap --vehicle " +
-                            UUV_SOURCE_DIR + "/configs/vehicles/seamor.yaml --mission " + UUV_SOURCE_DIR +
+                            UUV_SOURCE_DIR + "/configs/vehicles/seamor.yaml --mission " +
+                            UUV_SOURCE_DIR +
                             "/configs/missions/identify.yaml --duration 120 > /dev/null";
     if (std::system(cmd.c_str()) != 0) return std::string();
     std::atexit([] {
@@ -127,9 +129,10 @@ void BM_IdentCli(benchmark::State& st) {
     st.SkipWithError("bench_ident_writer failed");
     return;
   }
-  const std::string cmd = std::string(UUV_IDENT_EXE) + " " + dir + "/rec.mcap --vehicle-id auv1 --vehicle " +
-                          UUV_SOURCE_DIR + "/configs/vehicles/bluerov2.yaml -o " + dir + "/out.yaml --json > " + dir +
-                          "/out.json";
+  const std::string cmd = std::string(UUV_IDENT_EXE) + " " + dir +
+                          "/rec.mcap --vehicle-id auv1 --vehicle " + UUV_SOURCE_DIR +
+                          "/configs/vehicles/bluerov2.yaml -o " + dir + "/out.yaml --json > " +
+                          dir + "/out.json";
   rusage r0{}, r1{};
   getrusage(RUSAGE_CHILDREN, &r0);
   for (auto _ : st) {
@@ -137,20 +140,35 @@ void BM_IdentCli(benchmark::State& st) {
   }
   getrusage(RUSAGE_CHILDREN, &r1);
   const auto sec = [](const timeval& a, const timeval& b) {
-    return static_cast<double>(b.tv_sec - a.tv_sec) + 1e-6 * static_cast<double>(b.tv_usec - a.tv_usec);
+    return static_cast<double>(b.tv_sec - a.tv_sec) +
+           1e-6 * static_cast<double>(b.tv_usec - a.tv_usec);
   };
   // the process's own CPU time (user + sys): wall time on a loaded machine is mostly waiting
   st.counters["uuv_ident_cpu_ms"] =
-      1e3 * (sec(r0.ru_utime, r1.ru_utime) + sec(r0.ru_stime, r1.ru_stime)) / static_cast<double>(st.iterations());
+      1e3 * (sec(r0.ru_utime, r1.ru_utime) + sec(r0.ru_stime, r1.ru_stime)) /
+      static_cast<double>(st.iterations());
 }
-BENCHMARK(BM_IdentCli)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(30)->UseRealTime()
-    ->ComputeStatistics("p99", p99)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IdentCli)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(30)
+    ->UseRealTime()
+    ->ComputeStatistics("p99", p99)
+    ->ReportAggregatesOnly(true);
 #endif
 
 }  // namespace
 
-BENCHMARK(BM_IdentEstimate)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(30)
-    ->ComputeStatistics("p99", p99)->ReportAggregatesOnly(true);
-BENCHMARK(BM_IdentFitOnly)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(30)
-    ->ComputeStatistics("p99", p99)->ReportAggregatesOnly(true);
+BENCHMARK(BM_IdentEstimate)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(30)
+    ->ComputeStatistics("p99", p99)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_IdentFitOnly)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(30)
+    ->ComputeStatistics("p99", p99)
+    ->ReportAggregatesOnly(true);
 BENCHMARK_MAIN();

@@ -7,9 +7,9 @@
 // non-preemptible kernel - PREEMPT_NONE - or a virtual machine whose vCPU is descheduled).
 //
 //   bench_timer_jitter --rate 1000 --duration 60 --late-us 1500 --rt-priority 80 --report j.json
-#include <CLI/CLI.hpp>
 #include <time.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -25,8 +25,10 @@ int main(int argc, char** argv) {
   std::string report;
   app.add_option("--rate", rate, "ticks per second")->check(CLI::Range(1.0, 10000.0));
   app.add_option("--duration", duration, "seconds")->check(CLI::Range(0.1, 3600.0));
-  app.add_option("--late-us", late_us, "count ticks woken later than this [us]")->check(CLI::NonNegativeNumber);
-  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal)")->check(CLI::Range(0, 99));
+  app.add_option("--late-us", late_us, "count ticks woken later than this [us]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--rt-priority", rt_priority, "SCHED_FIFO priority (0 = normal)")
+      ->check(CLI::Range(0, 99));
   app.add_option("--report", report, "JSON result");
   CLI11_PARSE(app, argc, argv);
   if (rt_priority > 0) {
@@ -56,14 +58,19 @@ int main(int argc, char** argv) {
   }
   std::vector<double> s = late;
   std::sort(s.begin(), s.end());
-  auto pct = [&](double p) { return s[std::min(n - 1, static_cast<std::size_t>(p * static_cast<double>(n - 1) + 0.5))]; };
-  std::printf("timer %g Hz %g s: wake-up late p50 %.1f us  p99 %.1f us  p99.9 %.1f us  max %.1f us; "
-              "%zu ticks later than %g us\n", rate, duration, pct(0.5), pct(0.99), pct(0.999), s.back(), over, late_us);
+  auto pct = [&](double p) {
+    return s[std::min(n - 1, static_cast<std::size_t>(p * static_cast<double>(n - 1) + 0.5))];
+  };
+  std::printf(
+      "timer %g Hz %g s: wake-up late p50 %.1f us  p99 %.1f us  p99.9 %.1f us  max %.1f us; "
+      "%zu ticks later than %g us\n",
+      rate, duration, pct(0.5), pct(0.99), pct(0.999), s.back(), over, late_us);
   if (!report.empty()) {
     std::ofstream f(report);
-    f << "{\"rate_hz\": " << rate << ", \"late_us\": {\"p50\": " << pct(0.5) << ", \"p99\": " << pct(0.99)
-      << ", \"p999\": " << pct(0.999) << ", \"max\": " << s.back() << "}, \"late_limit_us\": " << late_us
-      << ", \"ticks\": " << n << ", \"ticks_late\": " << over << "}\n";
+    f << "{\"rate_hz\": " << rate << ", \"late_us\": {\"p50\": " << pct(0.5)
+      << ", \"p99\": " << pct(0.99) << ", \"p999\": " << pct(0.999) << ", \"max\": " << s.back()
+      << "}, \"late_limit_us\": " << late_us << ", \"ticks\": " << n << ", \"ticks_late\": " << over
+      << "}\n";
   }
   return 0;
 }

@@ -7,12 +7,12 @@
 // log line of every switch between the model and the constant-acceleration prediction.
 #pragma once
 
+#include <spdlog/logger.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <spdlog/logger.h>
 
 #include "sensor_config.hpp"
 #include "uuv/config/vehicle_config.hpp"
@@ -27,12 +27,14 @@ namespace uuv::depth_sensor {
 
 /// The depth filter of `cfg` with the vehicle file's a^, b^, N^ [Eqs. 89-92] and water surface as
 /// its model.
-inline vehicle::DepthFilterParams filter_params(const SensorConfig& cfg, const service::Context& ctx) {
+inline vehicle::DepthFilterParams filter_params(const SensorConfig& cfg,
+                                                const service::Context& ctx) {
   vehicle::DepthFilterParams p = cfg.kalman;
   p.model.a_kg = ctx.vehicle.model.a_kg;
   p.model.b_kg_per_m = ctx.vehicle.model.b_kg_per_m;
   p.model.N_n = ctx.vehicle.model.N_n;
-  if (!ctx.vehicle_file.empty()) p.model.surface = config::load_vehicle_file(ctx.vehicle_file).surface;
+  if (!ctx.vehicle_file.empty())
+    p.model.surface = config::load_vehicle_file(ctx.vehicle_file).surface;
   return p;
 }
 
@@ -60,15 +62,19 @@ class ForceInput {
   void describe(const Est& est) const {
     const auto& m = est.filter().params().model;
     if (!m.enabled) {
-      ctx_.log->info("prediction: constant acceleration (jerk PSD {:.3g}); no force input", cfg_.kalman.jerk_psd);
+      ctx_.log->info("prediction: constant acceleration (jerk PSD {:.3g}); no force input",
+                     cfg_.kalman.jerk_psd);
       return;
     }
     ctx_.log->info(
-        "prediction: vehicle model a {:.6g} kg, b {:.6g} kg/m, N {:.6g} N [Eq. 88] with the applied "
-        "force (uuv/thrust_command gated by uuv/thruster_status), {}, accel PSD {:.3g}, bias PSD {:.3g}; "
+        "prediction: vehicle model a {:.6g} kg, b {:.6g} kg/m, N {:.6g} N [Eq. 88] with the "
+        "applied "
+        "force (uuv/thrust_command gated by uuv/thruster_status), {}, accel PSD {:.3g}, bias PSD "
+        "{:.3g}; "
         "constant acceleration (jerk PSD {:.3g}) while no force is known",
         m.a_kg, m.b_kg_per_m, m.N_n,
-        m.surface.enabled() ? fmt::format("water surface (hull {:.3g} m)", m.surface.hull_height_m) : "no water surface",
+        m.surface.enabled() ? fmt::format("water surface (hull {:.3g} m)", m.surface.hull_height_m)
+                            : "no water surface",
         m.accel_psd, m.bias_psd, cfg_.kalman.jerk_psd);
   }
   /// Run time [s] of the wall clock at the start (the readings' time base).
@@ -83,7 +89,8 @@ class ForceInput {
     for (std::size_t i = 0; i < cmd_buf_.size(); ++i) {
       if (cmd_buf_[i].vehicle_id() != ctx_.vehicle_id) continue;
       const stack::ThrustSample c = dds::from_msg(cmd_buf_[i]);
-      if (cmd_in_.check(c, meta_[i], service::wall_ns(), *ctx_.log) != service::Input::kAccepted) continue;
+      if (cmd_in_.check(c, meta_[i], service::wall_ns(), *ctx_.log) != service::Input::kAccepted)
+        continue;
       events_.push_back({received(meta_[i]), false, {}, c.heave_force_n});
     }
     status_buf_.clear();
@@ -108,8 +115,10 @@ class ForceInput {
         force_.on_command(e.command_n);
         ++commands_;
       }
-      if (const auto u = force_.at(e.t_s)) est.on_force(e.t_s, *u);
-      else est.on_force_lost(e.t_s);
+      if (const auto u = force_.at(e.t_s))
+        est.on_force(e.t_s, *u);
+      else
+        est.on_force_lost(e.t_s);
     }
   }
 
@@ -126,9 +135,10 @@ class ForceInput {
     if (model) {
       ctx_.log->info("applied force known (t = {:.3f} s): vehicle-model prediction", t_s);
     } else {
-      ctx_.log->warn("applied force unknown (t = {:.3f} s: no uuv/thruster_status for {:.3g} s, or no force "
-                     "for {:.3g} s): constant-acceleration prediction",
-                     t_s, cfg_.force.status_timeout_s, cfg_.kalman.model.force_timeout_s);
+      ctx_.log->warn(
+          "applied force unknown (t = {:.3f} s: no uuv/thruster_status for {:.3g} s, or no force "
+          "for {:.3g} s): constant-acceleration prediction",
+          t_s, cfg_.force.status_timeout_s, cfg_.kalman.model.force_timeout_s);
     }
   }
 
@@ -154,7 +164,8 @@ class ForceInput {
     double command_n;
   };
   double received(const dds::SampleMeta& m) const {
-    return 1e-9 * static_cast<double>(service::realtime_guard_now(m, service::wall_ns()) - wall_at_start_);
+    return 1e-9 *
+           static_cast<double>(service::realtime_guard_now(m, service::wall_ns()) - wall_at_start_);
   }
 
   service::Context& ctx_;

@@ -54,9 +54,9 @@
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/publisher.hpp"
 #include "uuv/dds/signals.hpp"
-#include "uuv/service/runtime.hpp"
 #include "uuv/dds/subscriber.hpp"
 #include "uuv/service/guarded.hpp"
+#include "uuv/service/runtime.hpp"
 #include "uuv/vehicle/applied_force.hpp"
 #include "uuv/vehicle/depth_estimator.hpp"
 #include "uuv/vehicle/stepping.hpp"
@@ -107,7 +107,8 @@ class DepthSensor {
         ctx_.domain_id, cfg_.recover_readings);
     forces_.describe(est_);
     // Run time of a wall-clock (DDS reception) stamp: the readings' time base.
-    forces_.set_start(service::wall_ns() - std::chrono::nanoseconds(SteadyClock::now() - start).count());
+    forces_.set_start(service::wall_ns() -
+                      std::chrono::nanoseconds(SteadyClock::now() - start).count());
     const std::optional<std::uint64_t> ticks_limit =
         vehicle::step_limit(o_.duration_s, ctx_.rate_hz);
     std::vector<Reading> readings;
@@ -125,7 +126,8 @@ class DepthSensor {
       std::size_t n = 0;
       for (; n < readings.size() && readings[n].t_s <= t_s; ++n) {
         forces_.apply_until(readings[n].t_s, est_);
-        events_.log(est_.on_reading(readings[n].t_s, readings[n].pressure_pa), est_, readings[n].t_s);
+        events_.log(est_.on_reading(readings[n].t_s, readings[n].pressure_pa), est_,
+                    readings[n].t_s);
       }
       forces_.apply_until(t_s, est_);
       readings.erase(readings.begin(), readings.begin() + static_cast<std::ptrdiff_t>(n));
@@ -182,11 +184,13 @@ class DepthSensor {
     ctx_.log->info(
         "summary: {} states, {} readings, {} dropped, {} out of range, {} dropouts, {} "
         "invalid episodes ({} ticks), {} rejected estimates, overruns {}, deadline "
-        "missed offered {}; model prediction on {} of the ticks ({} entries, {} exits; {} commands, "
+        "missed offered {}; model prediction on {} of the ticks ({} entries, {} exits; {} "
+        "commands, "
         "{} statuses)",
         states_, est_.readings(), src_ ? src_->dropped() : 0, est_.out_of_range(), est_.dropouts(),
         est_.invalid_events(), est_.invalid_ticks(), est_.rejected_states(), grid_.overruns(),
-        offered, forces_.model_ticks(), f.model_entries(), f.model_exits(), forces_.commands(), forces_.statuses());
+        offered, forces_.model_ticks(), f.model_entries(), f.model_exits(), forces_.commands(),
+        forces_.statuses());
   }
 
   Context& ctx_;
@@ -227,8 +231,9 @@ int main(int argc, char** argv) {
         if (o.backend == "file" && cfg.kalman.model.enabled) {
           // A recorded dive did not feel the live thrust on the bus: no force input.
           cfg.kalman.model.enabled = false;
-          ctx.log->info("file backend: the recording does not respond to the live thrust, so the "
-                        "filter predicts with constant acceleration (kalman.prediction: model ignored)");
+          ctx.log->info(
+              "file backend: the recording does not respond to the live thrust, so the "
+              "filter predicts with constant acceleration (kalman.prediction: model ignored)");
         }
         depth_sensor::DepthSensor sensor(ctx, o, cfg);
         if (!sensor.open_outputs()) return 2;

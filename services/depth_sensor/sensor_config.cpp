@@ -42,8 +42,8 @@ SensorConfig read(const Node& root) {
     }
     c.pressure.max_pa = positive(*s, "max_pressure", c.pressure.max_pa);
     if (!(c.pressure.max_pa > c.pressure.min_pa)) {
-      root.source()->fail("sensor.max_pressure", "must be > sensor.min_pressure (" +
-                                                     num(c.pressure.min_pa) + ")");
+      root.source()->fail("sensor.max_pressure",
+                          "must be > sensor.min_pressure (" + num(c.pressure.min_pa) + ")");
     }
     if (!(c.pressure.surface_pressure_pa >= c.pressure.min_pa &&
           c.pressure.surface_pressure_pa <= c.pressure.max_pa)) {
@@ -87,8 +87,6 @@ SensorConfig parse_sensor_config(const std::string& text, const std::string& nam
   return read(config::parse_text(text, name));
 }
 
-SensorConfig load_sensor_config(const std::string& path) {
-  return read(config::parse_file(path));
-}
+SensorConfig load_sensor_config(const std::string& path) { return read(config::parse_file(path)); }
 
 }  // namespace uuv::depth_sensor

@@ -24,9 +24,9 @@ namespace uuv::depth_sensor {
 using SteadyClock = std::chrono::steady_clock;
 
 struct Reading {
-  double t_s = 0;           ///< run time base: seconds since the service start (monotonic)
-  double pressure_pa = 0;   ///< absolute [Pa]
-  double temp_c = NAN;      ///< serial only
+  double t_s = 0;          ///< run time base: seconds since the service start (monotonic)
+  double pressure_pa = 0;  ///< absolute [Pa]
+  double temp_c = NAN;     ///< serial only
 };
 
 class PressureSource {

@@ -2,7 +2,6 @@
 //   plan | trajectory | simulate | thrust | margins | paper
 // Exit codes: 0 ok, 1 infeasible/planning error, 2 bad configuration or arguments.
 #include <CLI/CLI.hpp>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -137,39 +136,46 @@ int main(int argc, char** argv) {
   auto* sim_cmd = app.add_subcommand("simulate", "closed loop: controller + plant (Ch. 6)");
   add_common(sim_cmd, common);
   add_plan_args(sim_cmd, sim_args);
-  sim_cmd->add_option("--uncertainty", sim_unc,
-                      "plant variation fraction of a and b (0.2 = Simulation 3)")
+  sim_cmd
+      ->add_option("--uncertainty", sim_unc,
+                   "plant variation fraction of a and b (0.2 = Simulation 3)")
       ->check(CLI::Range(0.0, 0.99));
-  sim_cmd->add_option("--disturbance", sim_dist,
-                      "disturbance amplitude D [N] (default: uncertainty.D when --uncertainty > 0)")
+  sim_cmd
+      ->add_option("--disturbance", sim_dist,
+                   "disturbance amplitude D [N] (default: uncertainty.D when --uncertainty > 0)")
       ->check(CLI::NonNegativeNumber);
-  sim_cmd->add_option("--dt", sim_dt, "control period = RK4 step [s]")->check(CLI::Range(1e-6, 0.1));
+  sim_cmd->add_option("--dt", sim_dt, "control period = RK4 step [s]")
+      ->check(CLI::Range(1e-6, 0.1));
   sim_cmd->add_option("--duration", sim_duration, "run length [s] (default t_e + 3 s)")
       ->check(CLI::NonNegativeNumber);
   sim_cmd->add_option("--csv", sim_csv, "trace file: t,z_d,v_d,a_d,u_d,z,v,a,u,s");
 
   double th_depth = NAN, th_time = NAN, th_gamma = NAN;
   std::string th_cont;
-  auto* th_cmd = app.add_subcommand("thrust", "thrust design: forces for a given travel time (Ch. 5.1)");
+  auto* th_cmd =
+      app.add_subcommand("thrust", "thrust design: forces for a given travel time (Ch. 5.1)");
   add_common(th_cmd, common);
   th_cmd->add_option("--depth", th_depth, "distance z_e [m]")->required();
   th_cmd->add_option("--time", th_time, "travel time t_e [s]")->required();
   th_cmd->add_option("--gamma", th_gamma, "gamma = f2/(-f1)")->required();
-  th_cmd->add_option("--continuity", th_cont,
-                     "paper: closed form Eq. 119; smooth: exact for the smooth plan "
-                     "(default: vehicle file)")
+  th_cmd
+      ->add_option("--continuity", th_cont,
+                   "paper: closed form Eq. 119; smooth: exact for the smooth plan "
+                   "(default: vehicle file)")
       ->check(CLI::IsMember({"smooth", "paper"}));
 
   double mg_mu = 2.0, mg_depth = 8.0;
   std::string mg_mode = "time-optimal", mg_cont;
-  auto* mg_cmd = app.add_subcommand("margins", "thrust margins and thruster capacity (Ch. 5.2-5.3)");
+  auto* mg_cmd =
+      app.add_subcommand("margins", "thrust margins and thruster capacity (Ch. 5.2-5.3)");
   add_common(mg_cmd, common);
   mg_cmd->add_option("--mu", mg_mu, "bound of the velocity error / phi (Eq. 182: 2)")
       ->check(CLI::PositiveNumber);
   mg_cmd->add_option("--depth", mg_depth, "descent of the design [m]")->check(CLI::PositiveNumber);
   mg_cmd->add_option("--mode", mg_mode, "time-optimal | energy-saving")
       ->check(CLI::IsMember({"time-optimal", "energy-saving"}));
-  mg_cmd->add_option("--continuity", mg_cont, "smooth | paper")->check(CLI::IsMember({"smooth", "paper"}));
+  mg_cmd->add_option("--continuity", mg_cont, "smooth | paper")
+      ->check(CLI::IsMember({"smooth", "paper"}));
 
   auto* paper_cmd = app.add_subcommand("paper", "reproduce Tables 6.6-6.7 and Simulations 1-4");
   add_common(paper_cmd, common);
@@ -221,7 +227,8 @@ int main(int argc, char** argv) {
                       sp.velocity_mps, sp.accel_mps2, sp.thrust_n, sp.segment);
         *os << line;
       }
-      if (traj_csv != "-" && !common.json) std::fprintf(stderr, "wrote %ld samples to %s\n", n + 1, traj_csv.c_str());
+      if (traj_csv != "-" && !common.json)
+        std::fprintf(stderr, "wrote %ld samples to %s\n", n + 1, traj_csv.c_str());
       return 0;
     }
     if (*sim_cmd) {
@@ -233,7 +240,8 @@ int main(int argc, char** argv) {
       cfg.start_velocity_mps = sim_args.from_velocity;
       cfg.dt_s = sim_dt;
       cfg.duration_s = sim_duration;
-      const double dist = std::isfinite(sim_dist) ? sim_dist : (sim_unc > 0 ? v.uncertainty.D_n : 0.0);
+      const double dist =
+          std::isfinite(sim_dist) ? sim_dist : (sim_unc > 0 ? v.uncertainty.D_n : 0.0);
       cfg.variation = core::PlantVariation::seed(v.model, sim_unc, dist);
       if (!std::isfinite(cfg.target_m)) return fail("--depth must be a finite number", 2);
       core::SimulationSummary s;
@@ -246,8 +254,9 @@ int main(int argc, char** argv) {
         f << "t,z_d,v_d,a_d,u_d,z,v,a,u,s\n";
         char line[512];
         for (const auto& x : trace) {
-          std::snprintf(line, sizeof line, "%.9g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
-                        x.t_s, x.desired.depth_m, x.desired.velocity_mps, x.desired.accel_mps2,
+          std::snprintf(line, sizeof line,
+                        "%.9g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", x.t_s,
+                        x.desired.depth_m, x.desired.velocity_mps, x.desired.accel_mps2,
                         x.desired.thrust_n, x.depth_m, x.velocity_mps, x.accel_mps2,
                         x.control.thrust_n, x.control.s_mps);
           f << line;
@@ -277,12 +286,11 @@ int main(int argc, char** argv) {
       if (!th_cont.empty()) v.trajectory.continuity = kContinuity.at(th_cont);
       core::ThrustDesign d;
       std::string why;
-      const bool ok =
-          v.trajectory.continuity == core::Continuity::Paper
-              ? core::design_thrust_closed_form(v.model, v.trajectory.xi, th_depth, th_time,
-                                                th_gamma, v.limits, d, why)
-              : core::design_thrust(v.model, v.trajectory, {}, th_depth, th_time, th_gamma,
-                                    v.limits, d, why);
+      const bool ok = v.trajectory.continuity == core::Continuity::Paper
+                          ? core::design_thrust_closed_form(v.model, v.trajectory.xi, th_depth,
+                                                            th_time, th_gamma, v.limits, d, why)
+                          : core::design_thrust(v.model, v.trajectory, {}, th_depth, th_time,
+                                                th_gamma, v.limits, d, why);
       if (!ok) return fail("thrust design: " + why);
       design::Report r;
       r.str("continuity", core::to_string(v.trajectory.continuity));

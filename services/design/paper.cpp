@@ -35,7 +35,8 @@ SimOut run(core::VehicleParams v, core::Continuity c, core::Mode mode, double de
   std::vector<core::SimulationSample> trace;
   core::simulate(v, cfg, o.s, why, &trace);
   for (const auto& x : trace)
-    if (x.t_s > o.s.te_s) o.steady_depth_err = std::fmax(o.steady_depth_err, std::fabs(x.depth_m - x.desired.depth_m));
+    if (x.t_s > o.s.te_s)
+      o.steady_depth_err = std::fmax(o.steady_depth_err, std::fabs(x.depth_m - x.desired.depth_m));
   return o;
 }
 
@@ -72,11 +73,16 @@ int run_paper(const core::VehicleParams& veh, bool json) {
     const SimOut p = run(veh, Continuity::Paper, mode, depth, frac, dt);
     const SimOut s = run(veh, Continuity::Smooth, mode, depth, frac, dt);
     if (!std::isnan(s_te)) rows.push_back({name, "t_e", "s", s_te, p.s.te_s, s.s.te_s});
-    if (!std::isnan(s_t1)) rows.push_back({name, "t1", "s", s_t1, p.s.milestones.t1_s, s.s.milestones.t1_s});
-    if (!std::isnan(s_t2)) rows.push_back({name, "t2", "s", s_t2, p.s.milestones.t2_s, s.s.milestones.t2_s});
-    rows.push_back({name, "max |acc err|", "mm/s^2", s_acc, 1e3 * p.s.max_abs_err_acc, 1e3 * s.s.max_abs_err_acc});
-    rows.push_back({name, "max |vel err|", "mm/s", s_vel, 1e3 * p.s.max_abs_err_vel, 1e3 * s.s.max_abs_err_vel});
-    rows.push_back({name, "max |depth err|", "mm", s_dep, 1e3 * p.s.max_abs_err_depth, 1e3 * s.s.max_abs_err_depth});
+    if (!std::isnan(s_t1))
+      rows.push_back({name, "t1", "s", s_t1, p.s.milestones.t1_s, s.s.milestones.t1_s});
+    if (!std::isnan(s_t2))
+      rows.push_back({name, "t2", "s", s_t2, p.s.milestones.t2_s, s.s.milestones.t2_s});
+    rows.push_back({name, "max |acc err|", "mm/s^2", s_acc, 1e3 * p.s.max_abs_err_acc,
+                    1e3 * s.s.max_abs_err_acc});
+    rows.push_back({name, "max |vel err|", "mm/s", s_vel, 1e3 * p.s.max_abs_err_vel,
+                    1e3 * s.s.max_abs_err_vel});
+    rows.push_back({name, "max |depth err|", "mm", s_dep, 1e3 * p.s.max_abs_err_depth,
+                    1e3 * s.s.max_abs_err_depth});
     return std::make_pair(p, s);
   };
   const double nan = NAN;
@@ -85,23 +91,29 @@ int run_paper(const core::VehicleParams& veh, bool json) {
     const SimOut p = run(veh, Continuity::Paper, Mode::TimeOptimal, 2.0, 0.0, dt);
     const SimOut s = run(veh, Continuity::Smooth, Mode::TimeOptimal, 2.0, 0.0, dt);
     rows.push_back({"Sim 2 TOT 2 m", "t1", "s", 2.58, p.s.milestones.t1_s, s.s.milestones.t1_s});
-    rows.push_back({"Sim 2 TOT 2 m", "v1", "m/s", 0.91, p.s.milestones.v1_mps, s.s.milestones.v1_mps});
+    rows.push_back(
+        {"Sim 2 TOT 2 m", "v1", "m/s", 0.91, p.s.milestones.v1_mps, s.s.milestones.v1_mps});
     rows.push_back({"Sim 2 TOT 2 m", "t_e", "s", 3.87, p.s.te_s, s.s.te_s});
     const auto pl = plan_of(veh, Continuity::Paper, Mode::TimeOptimal, 2.0);
     const double t1 = pl.milestones().t1_s;
-    rows.push_back({"Sim 2 TOT 2 m", "accel at t1-", "m/s^2", 0.105, pl.evaluate(t1 - 1e-9).accel_mps2, pl.evaluate(t1 - 1e-9).accel_mps2});
-    rows.push_back({"Sim 2 TOT 2 m", "accel at t1+", "m/s^2", -1.06, pl.evaluate(t1 + 1e-9).accel_mps2, pl.evaluate(t1 + 1e-9).accel_mps2});
+    rows.push_back({"Sim 2 TOT 2 m", "accel at t1-", "m/s^2", 0.105,
+                    pl.evaluate(t1 - 1e-9).accel_mps2, pl.evaluate(t1 - 1e-9).accel_mps2});
+    rows.push_back({"Sim 2 TOT 2 m", "accel at t1+", "m/s^2", -1.06,
+                    pl.evaluate(t1 + 1e-9).accel_mps2, pl.evaluate(t1 + 1e-9).accel_mps2});
   }
   {
-    auto [p, s] = sim("Sim 3 TOT 8 m 20%", Mode::TimeOptimal, 8.0, 0.2, nan, nan, nan, 444.0, 28.2, 13.7);
+    auto [p, s] =
+        sim("Sim 3 TOT 8 m 20%", Mode::TimeOptimal, 8.0, 0.2, nan, nan, nan, 444.0, 28.2, 13.7);
     rows.push_back({"Sim 3 TOT 8 m 20%", "u_max", "N", 73.06, p.s.u_max, s.s.u_max});
     rows.push_back({"Sim 3 TOT 8 m 20%", "u_min", "N", -70.4, p.s.u_min, s.s.u_min});
-    rows.push_back({"Sim 3 TOT 8 m 20%", "steady depth err", "mm", 5.4, 1e3 * p.steady_depth_err, 1e3 * s.steady_depth_err});
+    rows.push_back({"Sim 3 TOT 8 m 20%", "steady depth err", "mm", 5.4, 1e3 * p.steady_depth_err,
+                    1e3 * s.steady_depth_err});
   }
   {
     const SimOut p = run(veh, Continuity::Paper, Mode::TimeOptimal, 8.0, 0.5, dt);
     const SimOut s = run(veh, Continuity::Smooth, Mode::TimeOptimal, 8.0, 0.5, dt);
-    rows.push_back({"Fig 6.4 TOT 8 m 50%", "max |depth err|", "mm", 24.0, 1e3 * p.s.max_abs_err_depth, 1e3 * s.s.max_abs_err_depth});
+    rows.push_back({"Fig 6.4 TOT 8 m 50%", "max |depth err|", "mm", 24.0,
+                    1e3 * p.s.max_abs_err_depth, 1e3 * s.s.max_abs_err_depth});
     rows.push_back({"Fig 6.4 TOT 8 m 50%", "u_max", "N", 83.25, p.s.u_max, s.s.u_max});
     rows.push_back({"Fig 6.4 TOT 8 m 50%", "u_min", "N", -88.25, p.s.u_min, s.s.u_min});
   }
@@ -126,17 +138,19 @@ int run_paper(const core::VehicleParams& veh, bool json) {
         return std::string(b);
       };
       const double rel = std::isnan(r.seed) ? NAN : (r.paper - r.seed) / std::fabs(r.seed);
-      std::printf("%s{\"section\": \"%s\", \"item\": \"%s\", \"unit\": \"%s\", \"seed\": %s, "
-                  "\"paper\": %s, \"rel_diff\": %s, \"smooth\": %s}",
-                  i ? ", " : "", r.section.c_str(), r.item.c_str(), r.unit.c_str(),
-                  num(r.seed).c_str(), num(r.paper).c_str(), num(rel).c_str(), num(r.smooth).c_str());
+      std::printf(
+          "%s{\"section\": \"%s\", \"item\": \"%s\", \"unit\": \"%s\", \"seed\": %s, "
+          "\"paper\": %s, \"rel_diff\": %s, \"smooth\": %s}",
+          i ? ", " : "", r.section.c_str(), r.item.c_str(), r.unit.c_str(), num(r.seed).c_str(),
+          num(r.paper).c_str(), num(rel).c_str(), num(r.smooth).c_str());
     }
     std::printf("]}\n");
     return 0;
   }
   std::printf("Seed (Ch. 6) vs this implementation; simulations with a %g ms RK4/control step.\n",
               dt * 1e3);
-  std::printf("'paper' = continuity: paper (Eqs. 52-54 exactly), 'smooth' = continuity: smooth.\n\n");
+  std::printf(
+      "'paper' = continuity: paper (Eqs. 52-54 exactly), 'smooth' = continuity: smooth.\n\n");
   std::printf("%-22s %-18s %-7s %10s %12s %9s %12s\n", "section", "item", "unit", "seed", "paper",
               "rel.diff", "smooth");
   std::string last;
@@ -151,9 +165,10 @@ int run_paper(const core::VehicleParams& veh, bool json) {
     std::printf("%-22s %-18s %-7s %10s %12.4f %9s %12.4f\n", r.section.c_str(), r.item.c_str(),
                 r.unit.c_str(), seed, r.paper, rel, r.smooth);
   }
-  std::printf("\nNotes: the seed prints t1 = 6.02 s for Simulation 4 in the text but 6.06 s in "
-              "Table 6.7 (6.06 is what Eq. 49 gives); t_e of Simulation 2 is 3.865 s, printed "
-              "as 3.87 in the seed.\n");
+  std::printf(
+      "\nNotes: the seed prints t1 = 6.02 s for Simulation 4 in the text but 6.06 s in "
+      "Table 6.7 (6.06 is what Eq. 49 gives); t_e of Simulation 2 is 3.865 s, printed "
+      "as 3.87 in the seed.\n");
   return 0;
 }
 

@@ -19,8 +19,10 @@ class Report {
       for (std::size_t i = 0; i < items_.size(); ++i) {
         const auto& it = items_[i];
         std::fprintf(out, "%s\"%s\": ", i ? ", " : "", it.key.c_str());
-        if (it.quoted) std::fprintf(out, "\"%s\"", escape(it.value).c_str());
-        else std::fputs(it.value.c_str(), out);
+        if (it.quoted)
+          std::fprintf(out, "\"%s\"", escape(it.value).c_str());
+        else
+          std::fputs(it.value.c_str(), out);
       }
       std::fputs("}\n", out);
       return;
@@ -46,7 +48,10 @@ class Report {
     std::string o;
     for (char c : s) {
       if (c == '"' || c == '\\') o += '\\';
-      if (c == '\n') { o += "\\n"; continue; }
+      if (c == '\n') {
+        o += "\\n";
+        continue;
+      }
       o += c;
     }
     return o;

@@ -11,16 +11,16 @@
 // the record does not excite the model. Bounds and checks: uuv/ident/commissioning.hpp.
 // Exit codes: 0 identified (file written), 1 refused (the reason on stderr and in the JSON),
 // 2 bad arguments or unreadable guess file.
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
+#include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include "recording.hpp"
 #include "uuv/config/vehicle_config.hpp"
@@ -50,12 +50,14 @@ bool write_plot(const std::string& dir, const ident::Estimate& e, json& j, std::
     msg = "cannot write " + csv;
     return false;
   }
-  std::fprintf(f, "t_s,window,depth_meas_m,depth_sim_m,residual_m,velocity_meas_mps,velocity_sim_mps,force_n\n");
+  std::fprintf(f,
+               "t_s,window,depth_meas_m,depth_sim_m,residual_m,velocity_meas_mps,velocity_sim_mps,"
+               "force_n\n");
   const auto& t = e.trace;
   for (std::size_t k = 0; k < t.t_s.size(); ++k)
-    std::fprintf(f, "%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t.t_s[k], t.window[k], t.depth_meas_m[k],
-                 t.depth_sim_m[k], t.depth_meas_m[k] - t.depth_sim_m[k], t.velocity_meas_mps[k],
-                 t.velocity_sim_mps[k], t.force_n[k]);
+    std::fprintf(f, "%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", t.t_s[k], t.window[k],
+                 t.depth_meas_m[k], t.depth_sim_m[k], t.depth_meas_m[k] - t.depth_sim_m[k],
+                 t.velocity_meas_mps[k], t.velocity_sim_mps[k], t.force_n[k]);
   std::fclose(f);
   j["plot_csv"] = csv;
   const std::string script = self_dir() + "/uuv_ident_plot";
@@ -80,7 +82,8 @@ bool write_plot(const std::string& dir, const ident::Estimate& e, json& j, std::
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"uuv_ident: identify a, b, N of a vehicle from a uuv_bag recording and write a vehicle file"};
+  CLI::App app{
+      "uuv_ident: identify a, b, N of a vehicle from a uuv_bag recording and write a vehicle file"};
   std::string recording;
   std::string vehicle_id;
   std::string guess_file;
@@ -91,15 +94,22 @@ int main(int argc, char** argv) {
   ident::EstimatorOptions eo;
   ident::EstimatorOptions::MeasurementPath path;
   double design_depth = 8.0, mu = 2.0;
-  app.add_option("recording", recording, "MCAP file written by uuv_bag record")->required()->check(CLI::ExistingFile);
-  app.add_option("--vehicle-id", vehicle_id, "vehicle id to identify (others are ignored)")->required();
-  app.add_option("--vehicle", guess_file, "vehicle file with the current guess (its other sections are carried over)")
+  app.add_option("recording", recording, "MCAP file written by uuv_bag record")
+      ->required()
+      ->check(CLI::ExistingFile);
+  app.add_option("--vehicle-id", vehicle_id, "vehicle id to identify (others are ignored)")
+      ->required();
+  app.add_option("--vehicle", guess_file,
+                 "vehicle file with the current guess (its other sections are carried over)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("-o,--output", output, "identified vehicle file to write")->required();
   app.add_flag("--json", json_out, "print the summary as one JSON object");
   app.add_option("--plot", plot_dir, "write ident_fit.csv (+ ident_fit.png) into DIR");
-  app.add_option("--force", force_src, "force source: auto (thruster status at the command rate; a sparser status: the commands clamped to the limits, 0 N while neutral; no status: the commands) | status | command")
+  app.add_option(
+         "--force", force_src,
+         "force source: auto (thruster status at the command rate; a sparser status: the commands "
+         "clamped to the limits, 0 N while neutral; no status: the commands) | status | command")
       ->check(CLI::IsMember({"auto", "status", "command"}));
   app.add_option("--window", eo.window_s, "shooting window [s]")->check(CLI::Range(1.0, 600.0));
   app.add_option("--input-delay", eo.input_delay_s, "known delay of the depth behind the force [s]")
@@ -110,15 +120,19 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--sensor-rate", path.rate_hz, "depth sensor reading rate of the recording [Hz]")
       ->check(CLI::PositiveNumber);
-  app.add_option("--sensor-latency", path.latency_s, "depth sensor latency [s]")->check(CLI::Range(0.0, 1.0));
-  app.add_option("--filter-sigma", path.filter.measurement_sigma_m, "depth filter measurement sigma [m]")
+  app.add_option("--sensor-latency", path.latency_s, "depth sensor latency [s]")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--filter-sigma", path.filter.measurement_sigma_m,
+                 "depth filter measurement sigma [m]")
       ->check(CLI::PositiveNumber);
   app.add_option("--filter-jerk-psd", path.filter.jerk_psd, "depth filter jerk PSD [m^2/s^5]")
       ->check(CLI::PositiveNumber);
-  app.add_flag("--no-path-correction", no_path, "the depth is the truth (no filter bias to correct)");
+  app.add_flag("--no-path-correction", no_path,
+               "the depth is the truth (no filter bias to correct)");
   app.add_option("--design-depth", design_depth, "descent the Ch. 5.2 margins are checked for [m]")
       ->check(CLI::PositiveNumber);
-  app.add_option("--mu", mu, "bound of the velocity error / phi for the margins (Eq. 182)")->check(CLI::PositiveNumber);
+  app.add_option("--mu", mu, "bound of the velocity error / phi for the margins (Eq. 182)")
+      ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -198,11 +212,13 @@ int main(int argc, char** argv) {
   j["delta_b"] = bounds.delta_b_kg_per_m;
   j["delta_N"] = bounds.delta_N_n;
   j["D"] = bounds.D_n;
-  j["guess_model"] = {{"a", guess.model.a_kg}, {"b", guess.model.b_kg_per_m}, {"N", guess.model.N_n}};
+  j["guess_model"] = {
+      {"a", guess.model.a_kg}, {"b", guess.model.b_kg_per_m}, {"N", guess.model.N_n}};
   j["checks"] = {{"flyable", chk.flyable}, {"errors", chk.errors}, {"warnings", chk.warnings}};
   for (const auto& w : chk.warnings) warnings.push_back(w);
   if (had_rigid_body)
-    warnings.push_back("the guess's rigid_body section was not carried over (it must reduce to the old model)");
+    warnings.push_back(
+        "the guess's rigid_body section was not carried over (it must reduce to the old model)");
   j["warnings"] = warnings;
   if (!chk.flyable) {
     std::string why = "the identified model does not fit the vehicle file's thrust design: ";
@@ -212,12 +228,17 @@ int main(int argc, char** argv) {
 
   char line[512];
   std::vector<std::string> header;
-  header.push_back(" Identified by uuv_ident from " + recording + " (vehicle '" + vehicle_id + "'), guess " + guess_file);
-  std::snprintf(line, sizeof line, " a = %.4g kg [%.4g, %.4g], b = %.4g kg/m [%.4g, %.4g], N = %.4g N [%.4g, %.4g] (95 %%)",
-                e.model.a_kg, e.a_ci.lo, e.a_ci.hi, e.model.b_kg_per_m, e.b_ci.lo, e.b_ci.hi, e.model.N_n, e.N_ci.lo,
-                e.N_ci.hi);
+  header.push_back(" Identified by uuv_ident from " + recording + " (vehicle '" + vehicle_id +
+                   "'), guess " + guess_file);
+  std::snprintf(
+      line, sizeof line,
+      " a = %.4g kg [%.4g, %.4g], b = %.4g kg/m [%.4g, %.4g], N = %.4g N [%.4g, %.4g] (95 %%)",
+      e.model.a_kg, e.a_ci.lo, e.a_ci.hi, e.model.b_kg_per_m, e.b_ci.lo, e.b_ci.hi, e.model.N_n,
+      e.N_ci.lo, e.N_ci.hi);
   header.push_back(line);
-  std::snprintf(line, sizeof line, " fit rmse %.3g mm over %zu samples, condition number %.3g; bounds: 2 x half-width, D from the per-window missed force",
+  std::snprintf(line, sizeof line,
+                " fit rmse %.3g mm over %zu samples, condition number %.3g; bounds: 2 x "
+                "half-width, D from the per-window missed force",
                 1e3 * e.fit_rmse_m, e.samples, ex.condition_number);
   header.push_back(line);
   for (const auto& w : chk.warnings) header.push_back(" warning: " + w);
@@ -247,16 +268,18 @@ int main(int argc, char** argv) {
   if (json_out) {
     std::cout << j.dump(2) << "\n";
   } else {
-    std::printf("identified vehicle '%s' from %s (%s, force from %s)\n", vehicle_id.c_str(), recording.c_str(),
-                info.index.c_str(), info.force_topic.c_str());
-    std::printf("  a = %10.4f kg    95 %% [%.4f, %.4f]   (guess %.4g)\n", e.model.a_kg, e.a_ci.lo, e.a_ci.hi, guess.model.a_kg);
-    std::printf("  b = %10.4f kg/m  95 %% [%.4f, %.4f]   (guess %.4g)\n", e.model.b_kg_per_m, e.b_ci.lo, e.b_ci.hi,
-                guess.model.b_kg_per_m);
-    std::printf("  N = %10.4f N     95 %% [%.4f, %.4f]   (guess %.4g)\n", e.model.N_n, e.N_ci.lo, e.N_ci.hi, guess.model.N_n);
-    std::printf("  fit rmse %.3f mm, %zu samples in %zu windows, condition number %.3g\n", 1e3 * e.fit_rmse_m,
-                e.samples, e.windows, ex.condition_number);
-    std::printf("  bounds: delta_a %.4g kg, delta_b %.4g kg/m, delta_N %.4g N, D %.4g N\n", bounds.delta_a_kg,
-                bounds.delta_b_kg_per_m, bounds.delta_N_n, bounds.D_n);
+    std::printf("identified vehicle '%s' from %s (%s, force from %s)\n", vehicle_id.c_str(),
+                recording.c_str(), info.index.c_str(), info.force_topic.c_str());
+    std::printf("  a = %10.4f kg    95 %% [%.4f, %.4f]   (guess %.4g)\n", e.model.a_kg, e.a_ci.lo,
+                e.a_ci.hi, guess.model.a_kg);
+    std::printf("  b = %10.4f kg/m  95 %% [%.4f, %.4f]   (guess %.4g)\n", e.model.b_kg_per_m,
+                e.b_ci.lo, e.b_ci.hi, guess.model.b_kg_per_m);
+    std::printf("  N = %10.4f N     95 %% [%.4f, %.4f]   (guess %.4g)\n", e.model.N_n, e.N_ci.lo,
+                e.N_ci.hi, guess.model.N_n);
+    std::printf("  fit rmse %.3f mm, %zu samples in %zu windows, condition number %.3g\n",
+                1e3 * e.fit_rmse_m, e.samples, e.windows, ex.condition_number);
+    std::printf("  bounds: delta_a %.4g kg, delta_b %.4g kg/m, delta_N %.4g N, D %.4g N\n",
+                bounds.delta_a_kg, bounds.delta_b_kg_per_m, bounds.delta_N_n, bounds.D_n);
     for (const auto& w : warnings) std::printf("  warning: %s\n", w.c_str());
     std::printf("wrote %s\n", output.c_str());
   }

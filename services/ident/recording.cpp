@@ -43,12 +43,15 @@ struct Row {
 };
 
 void sort_unique(std::vector<Row>& rows) {
-  std::stable_sort(rows.begin(), rows.end(), [](const Row& x, const Row& y) { return x.stamp_ns < y.stamp_ns; });
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const Row& x, const Row& y) { return x.stamp_ns < y.stamp_ns; });
   // a re-delivered sample (same stamp) keeps its last value
   std::vector<Row> out;
   for (const auto& r : rows) {
-    if (!out.empty() && out.back().stamp_ns == r.stamp_ns) out.back() = r;
-    else out.push_back(r);
+    if (!out.empty() && out.back().stamp_ns == r.stamp_ns)
+      out.back() = r;
+    else
+      out.push_back(r);
   }
   rows = std::move(out);
 }
@@ -58,35 +61,41 @@ void sort_unique(std::vector<Row>& rows) {
 /// The applied force of every command: clamped to the limits, 0 N while the latest status
 /// (at or before the command's stamp) says neutral. Counts the statuses whose applied force
 /// is not the clamp of their commanded force (other limits than the vehicle file's).
-std::vector<Row> applied_from_commands(const std::vector<Row>& commands, const std::vector<Row>& statuses,
-                                       const ForceLimits& lim, std::size_t& mismatched) {
+std::vector<Row> applied_from_commands(const std::vector<Row>& commands,
+                                       const std::vector<Row>& statuses, const ForceLimits& lim,
+                                       std::size_t& mismatched) {
   std::vector<Row> out;
   out.reserve(commands.size());
   std::size_t j = 0;
   bool neutral = !statuses.empty() && statuses.front().stamp_ns > commands.front().stamp_ns;
   for (const auto& c : commands) {
-    while (j < statuses.size() && statuses[j].stamp_ns <= c.stamp_ns) neutral = statuses[j++].b != 0;
+    while (j < statuses.size() && statuses[j].stamp_ns <= c.stamp_ns)
+      neutral = statuses[j++].b != 0;
     Row r = c;
     r.a = neutral ? 0.0 : std::clamp(c.a, lim.low_n, lim.high_n);
     out.push_back(r);
   }
   mismatched = 0;
   for (const auto& s : statuses)
-    if (s.b == 0 && std::isfinite(s.commanded) && std::fabs(std::clamp(s.commanded, lim.low_n, lim.high_n) - s.a) > 1e-6)
+    if (s.b == 0 && std::isfinite(s.commanded) &&
+        std::fabs(std::clamp(s.commanded, lim.low_n, lim.high_n) - s.a) > 1e-6)
       ++mismatched;
   return out;
 }
 
-bool read_recording(const std::string& path, const std::string& vid, ForceSource src, ident::DiveRecord& out,
-                    RecordingInfo& info, std::string& error, const ForceLimits& limits) {
+bool read_recording(const std::string& path, const std::string& vid, ForceSource src,
+                    ident::DiveRecord& out, RecordingInfo& info, std::string& error,
+                    const ForceLimits& limits) {
   mcap::Reader r;
   if (!r.open(path)) {
     error = path + ": " + r.error();
     return false;
   }
-  info.index = r.used_summary() ? "indexed"
-                                : std::string("scanned (no valid summary") + (r.truncated() ? ": file truncated" : "") +
-                                      (r.scan_stop_reason().empty() ? "" : ", " + r.scan_stop_reason()) + ")";
+  info.index = r.used_summary()
+                   ? "indexed"
+                   : std::string("scanned (no valid summary") +
+                         (r.truncated() ? ": file truncated" : "") +
+                         (r.scan_stop_reason().empty() ? "" : ", " + r.scan_stop_reason()) + ")";
   for (const auto& w : r.warnings()) info.warnings.push_back("recording: " + w);
   std::map<std::uint16_t, mcap::idl::TypeSet> types;
   std::map<std::uint16_t, std::string> topic_of;
@@ -94,7 +103,8 @@ bool read_recording(const std::string& path, const std::string& vid, ForceSource
     if (ch.topic != kState && ch.topic != kStatus && ch.topic != kCommand) continue;
     const mcap::Schema* sc = r.schema(ch.schema_id);
     if (sc == nullptr || sc->encoding != "omgidl" || ch.message_encoding != "cdr") {
-      info.warnings.push_back("channel " + std::to_string(id) + " (" + ch.topic + ") is not cdr + omgidl: skipped");
+      info.warnings.push_back("channel " + std::to_string(id) + " (" + ch.topic +
+                              ") is not cdr + omgidl: skipped");
       continue;
     }
     std::string err;
@@ -105,7 +115,8 @@ bool read_recording(const std::string& path, const std::string& vid, ForceSource
     topic_of[id] = ch.topic;
   }
   if (topic_of.empty()) {
-    error = path + ": no " + std::string(kState) + " / " + kStatus + " / " + kCommand + " channel in the recording";
+    error = path + ": no " + std::string(kState) + " / " + kStatus + " / " + kCommand +
+            " channel in the recording";
     return false;
   }
   std::vector<Row> states, statuses, commands;
@@ -132,12 +143,18 @@ bool read_recording(const std::string& path, const std::string& vid, ForceSource
       } else if (f.path == "stamp_ns") {
         if (const auto* i = std::get_if<std::int64_t>(&f.value)) row.stamp_ns = *i;
         number(f.value, stamp);
-      } else if (f.path == "depth_m") number(f.value, depth);
-      else if (f.path == "velocity_mps") number(f.value, vel);
-      else if (f.path == "heave_force_n") number(f.value, force);
-      else if (f.path == "applied_force_n") number(f.value, applied);
-      else if (f.path == "commanded_force_n") number(f.value, commanded);
-      else if (f.path == "neutral") number(f.value, neutral);
+      } else if (f.path == "depth_m")
+        number(f.value, depth);
+      else if (f.path == "velocity_mps")
+        number(f.value, vel);
+      else if (f.path == "heave_force_n")
+        number(f.value, force);
+      else if (f.path == "applied_force_n")
+        number(f.value, applied);
+      else if (f.path == "commanded_force_n")
+        number(f.value, commanded);
+      else if (f.path == "neutral")
+        number(f.value, neutral);
     }
     info.vehicles.insert(id);
     if (id != vid) return true;
@@ -163,8 +180,8 @@ bool read_recording(const std::string& path, const std::string& vid, ForceSource
   if (states.empty() && statuses.empty() && commands.empty()) {
     std::string seen;
     for (const auto& v : info.vehicles) seen += (seen.empty() ? "" : ", ") + ("'" + v + "'");
-    error = path + ": no samples of vehicle '" + vid + "' in the recording (vehicles: " +
-            (seen.empty() ? std::string("none") : seen) + ")";
+    error = path + ": no samples of vehicle '" + vid +
+            "' in the recording (vehicles: " + (seen.empty() ? std::string("none") : seen) + ")";
     return false;
   }
   if (states.empty()) {
@@ -178,18 +195,22 @@ bool read_recording(const std::string& path, const std::string& vid, ForceSource
   // and the driver publish it at 10 Hz): then the commands, through the status's picture.
   const bool sparse_status = 2 * statuses.size() < commands.size();
   std::vector<Row> f;
-  if (src == ForceSource::Status || (src == ForceSource::Auto && !statuses.empty() && !sparse_status)) {
+  if (src == ForceSource::Status ||
+      (src == ForceSource::Auto && !statuses.empty() && !sparse_status)) {
     f = std::move(statuses);  // moved, not copied: GCC 12 -O3 flags a false -Wnonnull in the copy
     info.force_topic = std::string(kStatus) + " applied_force_n";
   } else if (src == ForceSource::Auto && !statuses.empty()) {
     std::size_t mismatched = 0;
     f = applied_from_commands(commands, statuses, limits, mismatched);
-    info.force_topic = std::string(kCommand) + " heave_force_n clamped to the thrust limits, 0 N while " + kStatus +
+    info.force_topic = std::string(kCommand) +
+                       " heave_force_n clamped to the thrust limits, 0 N while " + kStatus +
                        " says neutral (" + std::to_string(statuses.size()) + " statuses for " +
                        std::to_string(commands.size()) + " commands)";
     if (mismatched > 0)
-      info.warnings.push_back(std::to_string(mismatched) + " thruster statuses applied another force than the command "
-                              "clamped to the vehicle file's thrust.limits: are they the vehicle's limits?");
+      info.warnings.push_back(
+          std::to_string(mismatched) +
+          " thruster statuses applied another force than the command "
+          "clamped to the vehicle file's thrust.limits: are they the vehicle's limits?");
   } else {
     f = std::move(commands);
     info.force_topic = std::string(kCommand) + " heave_force_n";

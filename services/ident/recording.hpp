@@ -30,7 +30,7 @@ struct RecordingInfo {
   std::uint64_t statuses = 0;
   std::uint64_t commands = 0;
   std::uint64_t undecodable = 0;
-  std::string force_topic;         ///< the topic the force came from
+  std::string force_topic;  ///< the topic the force came from
   double t0_ns = 0;
   std::vector<std::string> warnings;
 };

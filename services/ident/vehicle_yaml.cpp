@@ -22,9 +22,9 @@ std::string vehicle_yaml(const core::VehicleParams& v, const std::vector<std::st
   e << YAML::Key << "D" << YAML::Value << v.uncertainty.D_n << YAML::EndMap;
   e << YAML::Key << "thrust" << YAML::Value << YAML::BeginMap;
   for (const auto mode : {core::Mode::TimeOptimal, core::Mode::EnergySaving}) {
-    e << YAML::Key << (mode == core::Mode::TimeOptimal ? "time_optimal" : "energy_saving") << YAML::Value
-      << YAML::BeginMap << YAML::Key << "u1" << YAML::Value << v.forces(mode).u1_n << YAML::Key << "u2"
-      << YAML::Value << v.forces(mode).u2_n << YAML::EndMap;
+    e << YAML::Key << (mode == core::Mode::TimeOptimal ? "time_optimal" : "energy_saving")
+      << YAML::Value << YAML::BeginMap << YAML::Key << "u1" << YAML::Value << v.forces(mode).u1_n
+      << YAML::Key << "u2" << YAML::Value << v.forces(mode).u2_n << YAML::EndMap;
   }
   e << YAML::Key << "limits" << YAML::Value << YAML::BeginMap << YAML::Key << "low" << YAML::Value
     << v.limits.low_n << YAML::Key << "high" << YAML::Value << v.limits.high_n << YAML::EndMap;
@@ -35,7 +35,8 @@ std::string vehicle_yaml(const core::VehicleParams& v, const std::vector<std::st
   e << YAML::Key << "eta" << YAML::Value << v.controller.eta_mps2 << YAML::EndMap;
   e << YAML::Key << "trajectory" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "xi" << YAML::Value << v.trajectory.xi;
-  e << YAML::Key << "continuity" << YAML::Value << core::to_string(v.trajectory.continuity) << YAML::EndMap;
+  e << YAML::Key << "continuity" << YAML::Value << core::to_string(v.trajectory.continuity)
+    << YAML::EndMap;
   e << YAML::Key << "energy" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "coefficient" << YAML::Value << v.energy.coefficient_w_per_n_pow;
   e << YAML::Key << "exponent" << YAML::Value << v.energy.exponent << YAML::EndMap;

@@ -100,7 +100,10 @@ class StepTimes {
   }
   /// {p50, p99, max, count} [us] of one series (report keys step_us, state_write_us).
   static nlohmann::json to_json(const LatencyStats& x) {
-    return {{"p50", x.percentile(0.50)}, {"p99", x.percentile(0.99)}, {"max", x.max_us()}, {"count", x.count()}};
+    return {{"p50", x.percentile(0.50)},
+            {"p99", x.percentile(0.99)},
+            {"max", x.max_us()},
+            {"count", x.count()}};
   }
   nlohmann::json step_json() const { return to_json(step_); }
   nlohmann::json write_json() const { return to_json(write_); }

@@ -3,10 +3,11 @@
 //  - thrust: vehicle::SimVehicle = the driver's vehicle::ThrusterInterface (trust boundary,
 //    contract: --arm / --arm-delay, lifecycle, watchdog, one clamp; uuv/thruster_status).
 //  - sensor: uuv/vehicle_state k stamped on the nominal grid, step_k = k, seq = k + 1.
-// Realtime: state k goes out once its stamp is past (SimVehicle::catch_up). Lockstep: waits for the ACCEPTED answer to state k, never
-// substitutes a step (wall time: only the StallDetector), steps in the command reader's DDS
-// listener, which has its own participant (sim_lockstep.hpp; services/README.md: Lockstep).
-// Outputs: --trace (sim_trace.hpp), --report and the summary line (sim_report.hpp).
+// Realtime: state k goes out once its stamp is past (SimVehicle::catch_up). Lockstep: waits for the
+// ACCEPTED answer to state k, never substitutes a step (wall time: only the StallDetector), steps
+// in the command reader's DDS listener, which has its own participant (sim_lockstep.hpp;
+// services/README.md: Lockstep). Outputs: --trace (sim_trace.hpp), --report and the summary line
+// (sim_report.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -39,15 +40,20 @@ using SteadyClock = std::chrono::steady_clock;
 class Simulator {
  public:
   Simulator(service::Context& ctx, const Options& o, std::unique_ptr<vehicle::SimPlant> plant)
-      : ctx_(ctx), o_(o), lockstep_(ctx.lockstep()),
-        veh_(std::move(plant), contract_params(ctx, o), ctx.vehicle, ctx.period_ns, 1.0 / ctx.rate_hz),
+      : ctx_(ctx),
+        o_(o),
+        lockstep_(ctx.lockstep()),
+        veh_(std::move(plant), contract_params(ctx, o), ctx.vehicle, ctx.period_ns,
+             1.0 / ctx.rate_hz),
         thrust_(veh_.thrust()),
         cmd_in_(ctx, thrust_),
         part_(service::participant_options(ctx)),
         state_pub_(part_, service::periodic_endpoint(ctx, dds::Role::kWriter)),
-        cmd_part_(lockstep_ ? std::make_optional<dds::Participant>(command_participant(ctx)) : std::nullopt),
-        cmd_sub_(cmd_part_ ? *cmd_part_ : part_, service::periodic_endpoint(ctx, dds::Role::kReader),
-                 lockstep_ ? std::function<void()>([this] { on_commands(); }) : std::function<void()>()),
+        cmd_part_(lockstep_ ? std::make_optional<dds::Participant>(command_participant(ctx))
+                            : std::nullopt),
+        cmd_sub_(
+            cmd_part_ ? *cmd_part_ : part_, service::periodic_endpoint(ctx, dds::Role::kReader),
+            lockstep_ ? std::function<void()>([this] { on_commands(); }) : std::function<void()>()),
         status_pub_(part_, service::status_endpoint(ctx)),  // lockstep: no deadline
         stall_(1'000'000'000, stack::from_s(o.step_timeout_s)),
         report_(ctx),
@@ -76,7 +82,8 @@ class Simulator {
     const stack::StateSample s = veh_.state();
     latency_.sent(s.seq);
     const auto t0 = SteadyClock::now();
-    if (!state_pub_.write(dds::to_msg(s, ctx_.vehicle_id))) ctx_.log->warn("VehicleState {} was not written", s.step_k);
+    if (!state_pub_.write(dds::to_msg(s, ctx_.vehicle_id)))
+      ctx_.log->warn("VehicleState {} was not written", s.step_k);
     if (lockstep_) steps_.wrote(t0, SteadyClock::now());
   }
 
@@ -116,7 +123,8 @@ class Simulator {
     do {
       const Nanos due = veh_.stamp(veh_.k() + 1);
       for (Nanos t = now(); t < due && !dds::shutdown_requested(); t = now()) {
-        if (cmd_sub_.wait(std::chrono::nanoseconds(std::min<Nanos>(due - t, 100'000'000)))) drain(service::wall_ns());
+        if (cmd_sub_.wait(std::chrono::nanoseconds(std::min<Nanos>(due - t, 100'000'000))))
+          drain(service::wall_ns());
       }
       if (dds::shutdown_requested()) break;
       if (const auto c = veh_.catch_up(now())) {  // the water moves on
@@ -137,8 +145,7 @@ class Simulator {
   void drain(Nanos guard_ns) {
     take();
     for (std::size_t i = 0; i < cmds_.size(); ++i) {
-      if (cmds_[i].vehicle_id() == ctx_.vehicle_id)
-        offer(cmds_[i], meta_[i], guard_ns, mono_ns());
+      if (cmds_[i].vehicle_id() == ctx_.vehicle_id) offer(cmds_[i], meta_[i], guard_ns, mono_ns());
     }
   }
 
@@ -219,8 +226,8 @@ class Simulator {
     cmd_in_.report(report_);
     report_["coasted_periods"] = coasted_;
     write_outputs(report_, *ctx_.log, ctx_.report_file, veh_, ctx_.rate_hz, latency_,
-                  {cmd_in_.received(), stall_.warnings(), overruns_, state_pub_.offered_deadline_missed(),
-                   cmd_sub_.requested_deadline_missed()},
+                  {cmd_in_.received(), stall_.warnings(), overruns_,
+                   state_pub_.offered_deadline_missed(), cmd_sub_.requested_deadline_missed()},
                   o_.plant.model, lockstep_ ? &steps_ : nullptr);
   }
 
@@ -230,7 +237,7 @@ class Simulator {
   vehicle::SimVehicle veh_;
   vehicle::ThrusterInterface& thrust_;
   service::ThrustInput cmd_in_;  ///< the command input: trust boundary, commands_by_writer
-  LockstepRun run_;  ///< declared before the command reader whose listener uses it
+  LockstepRun run_;              ///< declared before the command reader whose listener uses it
   dds::Participant part_;
   dds::Publisher<msg::VehicleState> state_pub_;
   std::optional<dds::Participant> cmd_part_;  ///< lockstep: the command reader's own participant
@@ -260,7 +267,8 @@ int main(int argc, char** argv) {
       argc, argv, "plant_simulator", [&](CLI::App& app) { sim::add_options(app, o); },
       [&](service::Context& ctx) -> int {
         std::unique_ptr<vehicle::SimPlant> plant = sim::load_plant(ctx, o);
-        return plant ? sim::Simulator(ctx, o, std::move(plant)).run() : 2;  // 2: load_plant said why
+        return plant ? sim::Simulator(ctx, o, std::move(plant)).run()
+                     : 2;  // 2: load_plant said why
       },
       service::kReportOption);
 }

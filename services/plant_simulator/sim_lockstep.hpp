@@ -16,8 +16,9 @@ namespace uuv::sim {
 
 class LockstepRun {
  public:
-  std::mutex mu;          ///< the vehicle, the wait and the outputs (listener vs main thread)
-  bool stepping = false;  ///< under mu: the listener may step (false before the start / after the end)
+  std::mutex mu;  ///< the vehicle, the wait and the outputs (listener vs main thread)
+  bool stepping =
+      false;  ///< under mu: the listener may step (false before the start / after the end)
 
   /// Under mu: the run ended with exit code rc; wakes the main thread.
   void stop(int rc) {

@@ -23,7 +23,8 @@ struct Options {
   int min_state_readers = 1;
   bool arm = false;
   double arm_delay_s = 1.0;
-  double command_watchdog_ms = 0;  ///< 0: realtime vehicle::handover_watchdog_ns, lockstep one deadline
+  double command_watchdog_ms =
+      0;               ///< 0: realtime vehicle::handover_watchdog_ns, lockstep one deadline
   std::string sensor;  ///< --sensor SPEC (uuv/vehicle/sensor_model.hpp); empty = true depth
 };
 
@@ -47,7 +48,8 @@ inline vehicle::ContractParams contract_params(const service::Context& ctx, cons
   p.watchdog_ns = ctx.clock == service::Clock::Lockstep
                       ? ctx.deadline_ns()
                       : vehicle::handover_watchdog_ns(ctx.deadline_ns(), ctx.period_ns);
-  if (o.command_watchdog_ms > 0) p.watchdog_ns = static_cast<vehicle::Nanos>(o.command_watchdog_ms * 1e6);
+  if (o.command_watchdog_ms > 0)
+    p.watchdog_ns = static_cast<vehicle::Nanos>(o.command_watchdog_ms * 1e6);
   return p;
 }
 

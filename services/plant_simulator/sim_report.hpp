@@ -48,7 +48,8 @@ inline void write_outputs(service::Report& rep, spdlog::logger& log, const std::
   rep["armed"] = veh.thrust().contract().armed();
   rep["overruns"] = c.overruns;
   rep["model"] = model;
-  const guard::Counters& rej = veh.thrust().intake().counters();  // reported by service::ThrustInput
+  const guard::Counters& rej =
+      veh.thrust().intake().counters();  // reported by service::ThrustInput
   rep.write(path, log);
   log.info(
       "summary: {} steps, latency p50 {:.0f} us p99 {:.0f} us max {:.0f} us ({} samples), "
@@ -60,35 +61,44 @@ inline void write_outputs(service::Report& rep, spdlog::logger& log, const std::
 }
 
 /// The start line: clock, plant, rate, vehicle, run length, arming.
-inline void log_start(const service::Context& ctx, const Options& o, const std::optional<std::uint64_t>& limit) {
-  ctx.log->info("{}: {} plant, {:.6g} Hz, vehicle '{}' on domain {}, {}; arming: {}", to_string(ctx.clock),
-                o.plant.model, ctx.rate_hz, ctx.vehicle_id, ctx.domain_id,
-                limit ? fmt::format("{} steps", *limit) : std::string("until stopped"),
-                o.arm ? fmt::format("neutral for {:.3g} s, then armed", o.arm_delay_s) : "armed at once");
+inline void log_start(const service::Context& ctx, const Options& o,
+                      const std::optional<std::uint64_t>& limit) {
+  ctx.log->info(
+      "{}: {} plant, {:.6g} Hz, vehicle '{}' on domain {}, {}; arming: {}", to_string(ctx.clock),
+      o.plant.model, ctx.rate_hz, ctx.vehicle_id, ctx.domain_id,
+      limit ? fmt::format("{} steps", *limit) : std::string("until stopped"),
+      o.arm ? fmt::format("neutral for {:.3g} s, then armed", o.arm_delay_s) : "armed at once");
 }
 
 /// Lockstep: nobody answered state 0 within --startup-timeout (the service exits 1).
-inline void log_startup_timeout(spdlog::logger& log, double timeout_s, const std::string& vehicle_id,
-                                std::uint32_t domain) {
-  log.error("no thrust command answered state 0 within {:.3g} s (--startup-timeout): is a controller "
-            "running with --clock lockstep, --vehicle-id {} on domain {}?", timeout_s, vehicle_id, domain);
+inline void log_startup_timeout(spdlog::logger& log, double timeout_s,
+                                const std::string& vehicle_id, std::uint32_t domain) {
+  log.error(
+      "no thrust command answered state 0 within {:.3g} s (--startup-timeout): is a controller "
+      "running with --clock lockstep, --vehicle-id {} on domain {}?",
+      timeout_s, vehicle_id, domain);
 }
 
 /// Lockstep stall detector verdict for the command of step k (Fail: the service exits 1).
-inline void log_stall(spdlog::logger& log, bool fail, std::uint64_t k, double stalled_s, double timeout_s) {
+inline void log_stall(spdlog::logger& log, bool fail, std::uint64_t k, double stalled_s,
+                      double timeout_s) {
   if (fail)
-    log.error("stalled: no thrust command for step {} within {:.3g} s (--step-timeout); a lockstep run never "
-              "substitutes a step", k, timeout_s);
+    log.error(
+        "stalled: no thrust command for step {} within {:.3g} s (--step-timeout); a lockstep run "
+        "never "
+        "substitutes a step",
+        k, timeout_s);
   else
     log.warn("stall: waiting {:.1f} s for the thrust command of step {}", stalled_s, k);
 }
 
 /// Lockstep stall check: logs a warning or the failure; true when the run must stop (exit 1).
-inline bool stalled(spdlog::logger& log, service::StallDetector& stall, stack::Nanos now, std::uint64_t k,
-                    double timeout_s) {
+inline bool stalled(spdlog::logger& log, service::StallDetector& stall, stack::Nanos now,
+                    std::uint64_t k, double timeout_s) {
   const auto v = stall.check(now);
   if (v != service::StallDetector::Verdict::Ok)
-    log_stall(log, v == service::StallDetector::Verdict::Fail, k, stack::to_s(stall.stalled_for(now)), timeout_s);
+    log_stall(log, v == service::StallDetector::Verdict::Fail, k,
+              stack::to_s(stall.stalled_for(now)), timeout_s);
   return v == service::StallDetector::Verdict::Fail;
 }
 

@@ -32,10 +32,9 @@ class LogBackend final : public ThrusterBackend {
       const long long wall_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
                                     std::chrono::system_clock::now().time_since_epoch())
                                     .count();
-      std::fprintf(f_, "%lld,%.17g,%.17g,%d,%d,%d,%s,%llu\n", wall_ns,
-                   o.commanded_heave_force_n, o.applied_heave_force_n, o.armed ? 1 : 0,
-                   o.neutral ? 1 : 0, o.saturated ? 1 : 0, vehicle::to_string(o.mode),
-                   static_cast<unsigned long long>(o.command_seq));
+      std::fprintf(f_, "%lld,%.17g,%.17g,%d,%d,%d,%s,%llu\n", wall_ns, o.commanded_heave_force_n,
+                   o.applied_heave_force_n, o.armed ? 1 : 0, o.neutral ? 1 : 0, o.saturated ? 1 : 0,
+                   vehicle::to_string(o.mode), static_cast<unsigned long long>(o.command_seq));
     } else {
       log_->debug(
           "thrust {:.3f} N (commanded {:.3f} N) mode {} armed {} neutral {} saturated {} "

@@ -98,7 +98,8 @@ int run_driver(service::Context& ctx, const Options& o) {
   dds::Participant part(service::participant_options(ctx));
   dds::Subscriber<msg::ThrustCommand> cmd_sub(part,
                                               service::periodic_endpoint(ctx, dds::Role::kReader));
-  dds::Publisher<msg::ThrusterStatus> status_pub(part, service::status_endpoint(ctx));  // QoS class status
+  dds::Publisher<msg::ThrusterStatus> status_pub(
+      part, service::status_endpoint(ctx));  // QoS class status
   const bool lockstep = ctx.clock == service::Clock::Lockstep;
   vehicle::ThrusterInterface thrust(contract_params(ctx, o, cfg), *backend, ctx.vehicle);
   const vehicle::ContractParams& cp = thrust.contract().params();
@@ -121,7 +122,7 @@ int run_driver(service::Context& ctx, const Options& o) {
   commands.reserve(256);
   meta.reserve(256);
   service::ThrustInput cmd_in(ctx, thrust);  // trust boundary, commands_by_writer
-  service::StackClock clock(ctx.clock);  // lockstep: moved by accepted command stamps only
+  service::StackClock clock(ctx.clock);      // lockstep: moved by accepted command stamps only
   bool accepted_any = false;
   thrust.start(mono_ns());
   service::Rate rate(ctx.period_ns);

@@ -7,9 +7,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <chrono>
 #include <cstring>
 #include <thread>
 #include <utility>
@@ -51,9 +51,10 @@ class SerialBackend final : public ThrusterBackend {
     const std::size_t n = vehicle::proto::encode_pwm(f, buf, sizeof buf);
     if (n == 0 || !port_->write_all(buf, n)) {
       if (errors_++ == 0) {
-        log_->warn("serial: could not write a $PWM sentence to {} (buffer full or device "
-                   "gone); counting further failures",
-                   port_->device());
+        log_->warn(
+            "serial: could not write a $PWM sentence to {} (buffer full or device "
+            "gone); counting further failures",
+            port_->device());
       }
     }
   }
@@ -102,8 +103,9 @@ class Pca9685Backend final : public ThrusterBackend {
       const int e = errno;
       std::string msg = "pca9685 backend: cannot open " + device + ": " + std::strerror(e);
       if (!any_i2c_bus()) {
-        msg += "; this host has no /dev/i2c-* at all (enable the I2C bus, e.g. "
-               "dtparam=i2c_arm=on on a Raspberry Pi, and load i2c-dev: modprobe i2c-dev)";
+        msg +=
+            "; this host has no /dev/i2c-* at all (enable the I2C bus, e.g. "
+            "dtparam=i2c_arm=on on a Raspberry Pi, and load i2c-dev: modprobe i2c-dev)";
       }
       throw BackendUnavailable(msg);
     }
@@ -134,10 +136,11 @@ class Pca9685Backend final : public ThrusterBackend {
     std::this_thread::sleep_for(std::chrono::microseconds(600));  // oscillator start-up
     last_.fill(0);
     write(neutral_output(cfg_));
-    log_->info("pca9685 backend: {} address 0x{:02x}, prescale {} -> {:.3f} Hz (oscillator "
-               "{:.0f} Hz), {} channel(s), neutral {} us",
-               device, address, prescale_, frequency_, cfg_.oscillator_hz, cfg_.thrusters.size(),
-               cfg_.curve.neutral_us);
+    log_->info(
+        "pca9685 backend: {} address 0x{:02x}, prescale {} -> {:.3f} Hz (oscillator "
+        "{:.0f} Hz), {} channel(s), neutral {} us",
+        device, address, prescale_, frequency_, cfg_.oscillator_hz, cfg_.thrusters.size(),
+        cfg_.curve.neutral_us);
   }
   ~Pca9685Backend() override {
     close();

@@ -4,9 +4,10 @@
 // (the e2e tests pass a pty slave as --device).
 #pragma once
 
+#include <sys/types.h>
+
 #include <cstddef>
 #include <string>
-#include <sys/types.h>
 
 namespace uuv::io {
 

@@ -66,11 +66,13 @@ struct Options {
 void add_options(CLI::App& app, Options& o) {
   app.add_option("--driver-config", o.driver_config,
                  "the thruster driver's YAML (thrust curve, thruster table) "
-                 "[default: " + config::default_file_hint("vehicle/driver.yaml") + "]")
+                 "[default: " +
+                     config::default_file_hint("vehicle/driver.yaml") + "]")
       ->check(CLI::ExistingFile);
   app.add_option("--sensor-config", o.sensor_config,
                  "the depth sensor's YAML (fluid: density, gravity, surface pressure) "
-                 "[default: " + config::default_file_hint("vehicle/depth_sensor.yaml") + "]")
+                 "[default: " +
+                     config::default_file_hint("vehicle/depth_sensor.yaml") + "]")
       ->check(CLI::ExistingFile);
   app.add_option("--esc-link", o.esc_link, "symlink to the ESC bridge's pty (e.g. /tmp/uuv-esc)");
   app.add_option("--sensor-link", o.sensor_link, "symlink to the pressure sensor's pty");
@@ -144,16 +146,18 @@ class CsvFile {
 int run(service::Context& ctx, Options o) {
   std::string why;
   if (!config::resolve_default(o.driver_config, "vehicle/driver.yaml", "--driver-config", why) ||
-      !config::resolve_default(o.sensor_config, "vehicle/depth_sensor.yaml", "--sensor-config", why)) {
+      !config::resolve_default(o.sensor_config, "vehicle/depth_sensor.yaml", "--sensor-config",
+                               why)) {
     std::fprintf(stderr, "vehicle_emulator: %s\n", why.c_str());
     return 2;
   }
   if (std::string bad = o.sensor.validate(); !bad.empty()) {
     // uuv::ident names its fields; say the option instead.
-    for (const auto& [field, option] : {std::pair<std::string, std::string>{"sensor.noise_sigma", "--sensor-noise"},
-                                        {"sensor.quantisation", "--sensor-quantisation"},
-                                        {"sensor.rate", "--sensor-rate"},
-                                        {"sensor.latency", "--sensor-latency"}}) {
+    for (const auto& [field, option] :
+         {std::pair<std::string, std::string>{"sensor.noise_sigma", "--sensor-noise"},
+          {"sensor.quantisation", "--sensor-quantisation"},
+          {"sensor.rate", "--sensor-rate"},
+          {"sensor.latency", "--sensor-latency"}}) {
       for (auto at = bad.find(field); at != std::string::npos; at = bad.find(field))
         bad.replace(at, field.size(), option);
     }
@@ -189,11 +193,13 @@ int run(service::Context& ctx, Options o) {
   std::string pwm_header = "t_s,wall_ns,seq,heave_n";
   for (std::size_t i = 0; i < dc.thrusters.size(); ++i) pwm_header += ",us_" + dc.thrusters[i].name;
   if (!pwm_log.open(o.pwm_log, pwm_header + "\n")) {
-    std::fprintf(stderr, "vehicle_emulator: --pwm-log %s: %s\n", o.pwm_log.c_str(), std::strerror(errno));
+    std::fprintf(stderr, "vehicle_emulator: --pwm-log %s: %s\n", o.pwm_log.c_str(),
+                 std::strerror(errno));
     return 2;
   }
   if (!trace.open(o.trace, "k,t_s,z,v,u,neutral,timed_out,age_s\n")) {
-    std::fprintf(stderr, "vehicle_emulator: --trace %s: %s\n", o.trace.c_str(), std::strerror(errno));
+    std::fprintf(stderr, "vehicle_emulator: --trace %s: %s\n", o.trace.c_str(),
+                 std::strerror(errno));
     return 2;
   }
 
@@ -208,7 +214,8 @@ int run(service::Context& ctx, Options o) {
   const auto shown = [](const PtyDevice& d) {
     return d.link().empty() ? d.path() : d.link() + " -> " + d.path();
   };
-  std::printf("esc_bridge: %s\npressure_sensor: %s\n", esc_pty->path().c_str(), prs_pty->path().c_str());
+  std::printf("esc_bridge: %s\npressure_sensor: %s\n", esc_pty->path().c_str(),
+              prs_pty->path().c_str());
   std::fflush(stdout);
   ctx.log->info(
       "ESC bridge on {} ({} thruster(s) from {}, neutral after {:.0f} ms of silence); pressure "
@@ -219,11 +226,16 @@ int run(service::Context& ctx, Options o) {
       o.plant.model, o.step_rate_hz);
 
   const double dt = 1.0 / o.step_rate_hz;
-  const auto period = std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(dt));
+  const auto period =
+      std::chrono::duration_cast<SteadyClock::duration>(std::chrono::duration<double>(dt));
   const auto start = SteadyClock::now();
-  const auto elapsed = [&] { return std::chrono::duration<double>(SteadyClock::now() - start).count(); };
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(SteadyClock::now() - start).count();
+  };
   const std::uint64_t limit =
-      o.duration_s > 0 ? static_cast<std::uint64_t>(std::floor(o.duration_s * o.step_rate_hz + 1e-9)) : 0;
+      o.duration_s > 0
+          ? static_cast<std::uint64_t>(std::floor(o.duration_s * o.step_rate_hz + 1e-9))
+          : 0;
   std::uint64_t k = 0;
   std::uint64_t sentences = 0;
   std::uint64_t dropped = 0;
@@ -244,12 +256,15 @@ int run(service::Context& ctx, Options o) {
         const ssize_t n = esc_pty->read_some(buf, sizeof buf);
         if (n > 0) {
           const double t = elapsed();
-          esc.feed(buf, static_cast<std::size_t>(n), t, [&](const vehicle::proto::PwmFrame& f, double heave) {
-            if (pwm_log.get() == nullptr) return;
-            std::fprintf(pwm_log.get(), "%.6f,%lld,%u,%.6g", t, wall_ns(), static_cast<unsigned>(f.seq), heave);
-            for (std::size_t i = 0; i < f.count; ++i) std::fprintf(pwm_log.get(), ",%u", f.pulse_us[i]);
-            std::fputc('\n', pwm_log.get());
-          });
+          esc.feed(buf, static_cast<std::size_t>(n), t,
+                   [&](const vehicle::proto::PwmFrame& f, double heave) {
+                     if (pwm_log.get() == nullptr) return;
+                     std::fprintf(pwm_log.get(), "%.6f,%lld,%u,%.6g", t, wall_ns(),
+                                  static_cast<unsigned>(f.seq), heave);
+                     for (std::size_t i = 0; i < f.count; ++i)
+                       std::fprintf(pwm_log.get(), ",%u", f.pulse_us[i]);
+                     std::fputc('\n', pwm_log.get());
+                   });
         } else if (n == 0) {
           std::this_thread::sleep_for(std::chrono::microseconds(200));  // hang-up: do not spin
         }
@@ -262,8 +277,9 @@ int run(service::Context& ctx, Options o) {
     const double t_now = elapsed();
     const auto& out = esc.output(t_now);
     if (out.timed_out && !was_timed_out) {
-      ctx.log->warn("ESC bridge: no valid $PWM sentence for {:.0f} ms: neutral (step {}, t {:.3f} s)",
-                    1e3 * (t_now - esc.last_frame_s()), k, t_now);
+      ctx.log->warn(
+          "ESC bridge: no valid $PWM sentence for {:.0f} ms: neutral (step {}, t {:.3f} s)",
+          1e3 * (t_now - esc.last_frame_s()), k, t_now);
     } else if (!out.timed_out && was_timed_out) {
       ctx.log->info("ESC bridge: $PWM sentences again (t {:.3f} s)", t_now);
     }
@@ -271,16 +287,19 @@ int run(service::Context& ctx, Options o) {
     if (out.neutral) ++neutral_steps;
     const double tk = static_cast<double>(k) * dt;
     if (trace.get() != nullptr) {
-      std::fprintf(trace.get(), "%llu,%.6f,%.9g,%.9g,%.6g,%d,%d,%.6f\n", static_cast<unsigned long long>(k),
-                   t_now, plant->depth_m(), plant->velocity_mps(), out.heave_n, out.neutral ? 1 : 0,
-                   out.timed_out ? 1 : 0, std::isfinite(esc.last_frame_s()) ? t_now - esc.last_frame_s() : -1.0);
+      std::fprintf(trace.get(), "%llu,%.6f,%.9g,%.9g,%.6g,%d,%d,%.6f\n",
+                   static_cast<unsigned long long>(k), t_now, plant->depth_m(),
+                   plant->velocity_mps(), out.heave_n, out.neutral ? 1 : 0, out.timed_out ? 1 : 0,
+                   std::isfinite(esc.last_frame_s()) ? t_now - esc.last_frame_s() : -1.0);
     }
     plant->step(tk, out.heave_n, dt);  // zero-order hold over the step
     max_depth = std::max(max_depth, plant->depth_m());
     prs.on_truth(tk + dt, plant->depth_m());
     prs.release(tk + dt, [&](const vehicle::proto::PressureReading& r) {
-      if (prs_pty->write_all(vehicle::proto::encode_pressure(r))) ++sentences;
-      else ++dropped;
+      if (prs_pty->write_all(vehicle::proto::encode_pressure(r)))
+        ++sentences;
+      else
+        ++dropped;
     });
   }
   pwm_log.flush();
@@ -288,7 +307,8 @@ int run(service::Context& ctx, Options o) {
   const auto& c = esc.counters();
   ctx.log->info(
       "summary: {} steps ({:.1f} s), $PWM frames {} (rejected {}, seq gaps {}, silences {}), "
-      "neutral steps {}, $PRS sentences {} (dropped {}: nobody reading), max depth {:.3f} m, overruns {}",
+      "neutral steps {}, $PRS sentences {} (dropped {}: nobody reading), max depth {:.3f} m, "
+      "overruns {}",
       k, static_cast<double>(k) * dt, c.frames, c.rejected, c.seq_gaps, c.timeouts, neutral_steps,
       sentences, dropped, max_depth, overruns);
   return 0;

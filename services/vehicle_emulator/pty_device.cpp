@@ -73,7 +73,8 @@ PtyDevice::~PtyDevice() {
     // Only our own link: another emulator may have replaced it meanwhile.
     char buf[256];
     const ssize_t n = ::readlink(link_.c_str(), buf, sizeof buf - 1);
-    if (n > 0 && std::string(buf, static_cast<std::size_t>(n)) == slave_path_) ::unlink(link_.c_str());
+    if (n > 0 && std::string(buf, static_cast<std::size_t>(n)) == slave_path_)
+      ::unlink(link_.c_str());
   }
   if (slave_ >= 0) ::close(slave_);
   if (master_ >= 0) ::close(master_);

@@ -7,8 +7,9 @@
 // it is a symlink already, refused if anything else has that name, and removed at exit.
 #pragma once
 
-#include <string>
 #include <sys/types.h>
+
+#include <string>
 
 namespace uuv::emulator {
 
@@ -17,12 +18,13 @@ class PtyDevice {
   /// Opens a new pty through `ptmx` (the multiplexer, normally /dev/ptmx; the slave is the
   /// pts/N next to it). Throws std::runtime_error("WHAT: reason") when the pty or the link
   /// cannot be made.
-  PtyDevice(const std::string& what, const std::string& link, const std::string& ptmx = "/dev/ptmx");
+  PtyDevice(const std::string& what, const std::string& link,
+            const std::string& ptmx = "/dev/ptmx");
   ~PtyDevice();
   PtyDevice(const PtyDevice&) = delete;
   PtyDevice& operator=(const PtyDevice&) = delete;
 
-  int fd() const { return master_; }         ///< master, non-blocking
+  int fd() const { return master_; }  ///< master, non-blocking
   const std::string& path() const { return slave_path_; }
   const std::string& link() const { return link_; }
   /// Reads what is available (>= 0), -1 on an error other than EAGAIN/EIO.

@@ -26,9 +26,10 @@ volatile sig_atomic_t g_signal = 0;
 void on_signal(int sig) { g_signal = sig; }
 
 int usage(const char* why) {
-  std::fprintf(stderr,
-               "uuv_wait_device: %s\nusage: uuv_wait_device [--timeout S] PATH... -- PROGRAM [ARGS...]\n",
-               why);
+  std::fprintf(
+      stderr,
+      "uuv_wait_device: %s\nusage: uuv_wait_device [--timeout S] PATH... -- PROGRAM [ARGS...]\n",
+      why);
   return 2;
 }
 
@@ -51,7 +52,8 @@ int main(int argc, char** argv) {
       if (i + 1 >= argc) return usage("--timeout needs a value");
       char* end = nullptr;
       timeout_s = std::strtod(argv[++i], &end);
-      if (end == argv[i] || *end != '\0' || !(timeout_s > 0)) return usage("--timeout must be a positive number of seconds");
+      if (end == argv[i] || *end != '\0' || !(timeout_s > 0))
+        return usage("--timeout must be a positive number of seconds");
     } else if (std::strcmp(argv[i], "--help") == 0 || std::strcmp(argv[i], "-h") == 0) {
       usage("starts PROGRAM once every PATH exists");
       return 0;
@@ -68,7 +70,8 @@ int main(int argc, char** argv) {
     while (::access(p.c_str(), F_OK) != 0) {
       if (g_signal != 0) return 128 + g_signal;
       if (std::chrono::steady_clock::now() >= end) {
-        std::fprintf(stderr, "uuv_wait_device: %s does not exist after %.3g s (is the emulator running?)\n",
+        std::fprintf(stderr,
+                     "uuv_wait_device: %s does not exist after %.3g s (is the emulator running?)\n",
                      p.c_str(), timeout_s);
         return 1;
       }

@@ -8,11 +8,10 @@
 // so the test is about the recorder, not about the publisher overwriting unacknowledged
 // samples. Exits 0 once every sample is acknowledged, 1 otherwise.
 #include <CLI/CLI.hpp>
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-
 #include <chrono>
 #include <cstdio>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
 #include <thread>
 
 #include "uuv/dds/participant.hpp"
@@ -36,7 +35,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  uuv::dds::Participant part(uuv::dds::ParticipantOptions{domain, profiles, "uuv_participant", "bag_burst_pub"});
+  uuv::dds::Participant part(
+      uuv::dds::ParticipantOptions{domain, profiles, "uuv_participant", "bag_burst_pub"});
   auto core = part.core();
   fdds::DataWriterQos q;
   core->publisher()->get_datawriter_qos_from_profile("command_state_writer", q);
@@ -45,12 +45,14 @@ int main(int argc, char** argv) {
   q.resource_limits().max_samples = count + 16;
   q.resource_limits().max_samples_per_instance = count + 16;
   q.resource_limits().allocated_samples = 256;
-  fdds::DataWriter* w = core->publisher()->create_datawriter(core->topic<uuv::msg::GoalStatus>(), q);
+  fdds::DataWriter* w =
+      core->publisher()->create_datawriter(core->topic<uuv::msg::GoalStatus>(), q);
   if (w == nullptr) {
     std::fprintf(stderr, "bag_burst_pub: cannot create the writer\n");
     return 1;
   }
-  const auto end_match = std::chrono::steady_clock::now() + std::chrono::milliseconds(static_cast<int>(wait_match * 1e3));
+  const auto end_match = std::chrono::steady_clock::now() +
+                         std::chrono::milliseconds(static_cast<int>(wait_match * 1e3));
   for (;;) {
     fdds::PublicationMatchedStatus s;
     w->get_publication_matched_status(s);
@@ -61,7 +63,8 @@ int main(int argc, char** argv) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the reader side finish matching
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(300));  // let the reader side finish matching
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / rate));
   auto next = std::chrono::steady_clock::now();
   uuv::msg::GoalStatus m;
@@ -81,13 +84,15 @@ int main(int argc, char** argv) {
     m.target_depth_m(0.001 * i);
     const eprosima::fastrtps::Time_t ts(static_cast<std::int32_t>(now / 1'000'000'000),
                                         static_cast<std::uint32_t>(now % 1'000'000'000));
-    if (w->write_w_timestamp(&m, fdds::HANDLE_NIL, ts) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) ++failed;
+    if (w->write_w_timestamp(&m, fdds::HANDLE_NIL, ts) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+      ++failed;
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const bool acked = w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(30, 0)) ==
                      eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
-  std::printf("bag_burst_pub: %d samples in %.3f s (%.0f Hz), %d failed, %s\n", count, secs, count / secs, failed,
-              acked ? "all acknowledged" : "NOT all acknowledged");
+  std::printf("bag_burst_pub: %d samples in %.3f s (%.0f Hz), %d failed, %s\n", count, secs,
+              count / secs, failed, acked ? "all acknowledged" : "NOT all acknowledged");
   core->publisher()->delete_datawriter(w);
   return (failed == 0 && acked) ? 0 : 1;
 }

@@ -47,7 +47,9 @@ inline double numerical_brake(double a, double b, double N, double u1, double h,
     double z1 = z, v1 = v;
     numerical_rk4(a, b, N, u1, h, z1, v1);
     if (v1 > 0) {
-      z = z1; v = v1; t += h;
+      z = z1;
+      v = v1;
+      t += h;
       continue;
     }
     double lo = 0, hi = h;

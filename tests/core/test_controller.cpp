@@ -26,9 +26,10 @@ TEST(SlidingMode, EquationsTermByTerm) {
   const double z = 2.0, w = 0.5;
   Setpoint sp{2.01, 0.52, -0.3, 0, 0};
   const auto o = c.update(z, w, sp);
-  const double s = (w - 0.52) + 5.0 * (z - 2.01);                                // Eq. 94
+  const double s = (w - 0.52) + 5.0 * (z - 2.01);                                   // Eq. 94
   const double uh = 52 * w * std::fabs(w) + 6 + 89 * -0.3 - 5.0 * 89 * (w - 0.52);  // Eq. 100
-  const double K = 10.4 * w * w + 17.8 * std::fabs(-0.3 - 5.0 * (w - 0.52)) + 0 + 5 + 0.001 * 106.8;  // Eq. 130
+  const double K =
+      10.4 * w * w + 17.8 * std::fabs(-0.3 - 5.0 * (w - 0.52)) + 0 + 5 + 0.001 * 106.8;  // Eq. 130
   const double sat = std::max(-1.0, std::min(1.0, s / 0.1));
   EXPECT_NEAR(o.s_mps, s, 1e-15);
   EXPECT_NEAR(o.u_hat_n, uh, 1e-12);

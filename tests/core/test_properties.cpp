@@ -59,10 +59,10 @@ TEST(PlannerProperties, RandomVehiclesForcesAndStates) {
     ASSERT_EQ(DepthPlan::compute(c.m, c.f, c.o, c.start, c.target, p), PlanError::Ok);
     const auto ctx = [&] {
       return ::testing::Message() << "seed " << seed << " case " << i << " a=" << c.m.a_kg
-                                  << " b=" << c.m.b_kg_per_m << " N=" << c.m.N_n << " u1=" << c.f.u1_n
-                                  << " u2=" << c.f.u2_n << " z0=" << c.start.depth_m
-                                  << " v0=" << c.start.velocity_mps << " ze=" << c.target
-                                  << " cont=" << to_string(c.o.continuity);
+                                  << " b=" << c.m.b_kg_per_m << " N=" << c.m.N_n
+                                  << " u1=" << c.f.u1_n << " u2=" << c.f.u2_n
+                                  << " z0=" << c.start.depth_m << " v0=" << c.start.velocity_mps
+                                  << " ze=" << c.target << " cont=" << to_string(c.o.continuity);
     };
     const long before = ::testing::UnitTest::GetInstance()->failed_test_count();
     (void)before;
@@ -75,7 +75,8 @@ TEST(PlannerProperties, RandomVehiclesForcesAndStates) {
     };
     // Starts at the given state.
     const Setpoint s0 = p.evaluate(c.start.t_s);
-    check(std::fabs(s0.depth_m - c.start.depth_m) < 1e-9, "start depth", s0.depth_m - c.start.depth_m);
+    check(std::fabs(s0.depth_m - c.start.depth_m) < 1e-9, "start depth",
+          s0.depth_m - c.start.depth_m);
     check(std::fabs(s0.velocity_mps - c.start.velocity_mps) < 1e-9, "start velocity",
           s0.velocity_mps - c.start.velocity_mps);
     // Ends at rest at the target (at t_e, from the last moving arc, and in the hold).
@@ -111,8 +112,9 @@ TEST(PlannerProperties, RandomVehiclesForcesAndStates) {
       for (int j = 0; j < 3; ++j) {
         const double t = A.t_start_s + (A.t_end_s - A.t_start_s) * U(rng);
         const Setpoint s = A.evaluate(t, p.a_over_b());
-        const double res = c.m.a_kg * s.accel_mps2 + c.m.b_kg_per_m * s.velocity_mps * std::fabs(s.velocity_mps) +
-                           c.m.N_n - s.thrust_n;
+        const double res = c.m.a_kg * s.accel_mps2 +
+                           c.m.b_kg_per_m * s.velocity_mps * std::fabs(s.velocity_mps) + c.m.N_n -
+                           s.thrust_n;
         check(std::fabs(res) < 1e-9 * force_scale(c), "ODE residual", res);
       }
     }

@@ -27,7 +27,8 @@ SimulationSummary run(Continuity c, Mode mode, double depth, double frac, double
 }
 
 void within(double ours, double seed, double rel, const char* what) {
-  EXPECT_LE(std::fabs(ours - seed), rel * std::fabs(seed)) << what << ": ours " << ours << " seed " << seed;
+  EXPECT_LE(std::fabs(ours - seed), rel * std::fabs(seed))
+      << what << ": ours " << ours << " seed " << seed;
 }
 
 }  // namespace
@@ -97,12 +98,14 @@ TEST(ClosedLoopProperties, BoundsOfChapter5HoldUnderRandomUncertainty) {
     std::string why;
     ASSERT_TRUE(simulate(v, cfg, s, why, &trace));
     DepthPlan p;
-    ASSERT_EQ(DepthPlan::compute(v.model, v.time_optimal, v.trajectory, {}, cfg.target_m, p), PlanError::Ok);
+    ASSERT_EQ(DepthPlan::compute(v.model, v.time_optimal, v.trajectory, {}, cfg.target_m, p),
+              PlanError::Ok);
     MarginResult m;
     ASSERT_TRUE(thrust_margins(v, v.time_optimal, p, 2.0, m, why)) << why;
     for (const auto& x : trace) {
       ASSERT_LE(std::fabs(x.control.s_mps), v.controller.phi_mps * 1.001) << "t=" << x.t_s;
-      ASSERT_LE(std::fabs(x.depth_m - x.desired.depth_m), v.controller.phi_mps / v.controller.lambda_per_s);
+      ASSERT_LE(std::fabs(x.depth_m - x.desired.depth_m),
+                v.controller.phi_mps / v.controller.lambda_per_s);
       ASSERT_LE(x.control.thrust_n, m.u_high_n) << "t=" << x.t_s;
       ASSERT_GE(x.control.thrust_n, m.u_low_n) << "t=" << x.t_s;
     }

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 #include <random>
+#include <string>
 
 #include "uuv/core/margins.hpp"
 #include "uuv/core/thrust_design.hpp"
@@ -71,7 +71,8 @@ TEST(ThrustDesign, PaperClosedFormRefusesWhatTheThrustersCannotGive) {
   ASSERT_TRUE(design_thrust_closed_form(v.model, 0.996, 8, 0.5, 1.02, unlimited, why)) << why;
   EXPECT_GT(unlimited.forces.u2_n, 1e4);  // what the unlimited closed form answers
   EXPECT_FALSE(design_thrust_closed_form(v.model, 0.996, 8, 0.5, 1.02, v.limits, d, why));
-  EXPECT_FALSE(design_thrust(v.model, v.trajectory, {}, 8, 0.5, 1.02, v.limits, smooth, why_smooth));
+  EXPECT_FALSE(
+      design_thrust(v.model, v.trajectory, {}, 8, 0.5, 1.02, v.limits, smooth, why_smooth));
   const std::string prefix =
       "arrival in 0.5 s is infeasible: the fastest plan within thrust limits [-100, 100] N with "
       "gamma 1.02 takes ";
@@ -80,10 +81,12 @@ TEST(ThrustDesign, PaperClosedFormRefusesWhatTheThrustersCannotGive) {
   // The time it names is the fastest the limits allow: designing for it is accepted and puts
   // one force at its limit.
   const double te_fast = std::stod(why.substr(prefix.size()));
-  ASSERT_TRUE(design_thrust_closed_form(v.model, 0.996, 8, te_fast * (1 + 1e-9), 1.02, v.limits, d, why))
+  ASSERT_TRUE(
+      design_thrust_closed_form(v.model, 0.996, 8, te_fast * (1 + 1e-9), 1.02, v.limits, d, why))
       << why;
   EXPECT_NEAR(std::max(d.forces.u2_n, -d.forces.u1_n), 100.0, 1e-3);
-  EXPECT_FALSE(design_thrust_closed_form(v.model, 0.996, 8, te_fast * 0.999, 1.02, v.limits, d, why));
+  EXPECT_FALSE(
+      design_thrust_closed_form(v.model, 0.996, 8, te_fast * 0.999, 1.02, v.limits, d, why));
 }
 
 TEST(ThrustDesign, PaperClosedFormWithinLimitsIsUnchanged) {
@@ -101,7 +104,8 @@ TEST(ThrustDesign, PaperClosedFormWithinLimitsIsUnchanged) {
       EXPECT_FALSE(design_thrust_closed_form(v.model, 0.996, ze, te, gamma, v.limits, b, why_b));
       continue;
     }
-    const bool fits = a.forces.u1_n >= v.limits.low_n - 1e-9 && a.forces.u2_n <= v.limits.high_n + 1e-9;
+    const bool fits =
+        a.forces.u1_n >= v.limits.low_n - 1e-9 && a.forces.u2_n <= v.limits.high_n + 1e-9;
     const bool ok = design_thrust_closed_form(v.model, 0.996, ze, te, gamma, v.limits, b, why_b);
     ASSERT_EQ(ok, fits) << "ze " << ze << " te " << te << " gamma " << gamma << ": " << why_b;
     if (ok) {
@@ -110,7 +114,8 @@ TEST(ThrustDesign, PaperClosedFormWithinLimitsIsUnchanged) {
       EXPECT_EQ(a.forces.u2_n, b.forces.u2_n);
     } else {
       ++refused;
-      EXPECT_NE(why_b.find("is infeasible: the fastest plan within thrust limits"), std::string::npos)
+      EXPECT_NE(why_b.find("is infeasible: the fastest plan within thrust limits"),
+                std::string::npos)
           << why_b;
     }
   }
@@ -122,7 +127,8 @@ TEST(ThrustDesign, AscentAndFromMotion) {
   const VehicleParams v;
   ThrustDesign d;
   std::string why;
-  ASSERT_TRUE(design_thrust(v.model, v.trajectory, {0, 20, 0.3}, 5, 25, 1.0, v.limits, d, why)) << why;
+  ASSERT_TRUE(design_thrust(v.model, v.trajectory, {0, 20, 0.3}, 5, 25, 1.0, v.limits, d, why))
+      << why;
   DepthPlan p;
   ASSERT_EQ(DepthPlan::compute(v.model, d.forces, v.trajectory, {0, 20, 0.3}, 5, p), PlanError::Ok);
   EXPECT_NEAR(p.end_time(), 25, 1e-9);
@@ -164,8 +170,8 @@ TEST(Margins, NineCandidatesEqualBruteForce) {
     VehicleParams v;
     if (k > 0) {
       v.model = DepthModel{20 + 200 * U(rng), 10 + 100 * U(rng), 10 * U(rng) - 2};
-      v.uncertainty = UncertaintyBounds{0.4 * v.model.a_kg * U(rng), 0.4 * v.model.b_kg_per_m * U(rng),
-                                        2 * U(rng), 10 * U(rng)};
+      v.uncertainty = UncertaintyBounds{0.4 * v.model.a_kg * U(rng),
+                                        0.4 * v.model.b_kg_per_m * U(rng), 2 * U(rng), 10 * U(rng)};
       v.controller = ControllerParams{0.5 + 10 * U(rng), 0.02 + 0.3 * U(rng), 0.001};
       v.time_optimal = ForcePair{v.model.N_n - 10 - 80 * U(rng), v.model.N_n + 10 + 80 * U(rng)};
       v.trajectory.continuity = U(rng) < 0.5 ? Continuity::Paper : Continuity::Smooth;
@@ -188,7 +194,8 @@ TEST(Margins, NineCandidatesEqualBruteForce) {
 
 TEST(Margins, SeedVehicleFormula147) {
   // For the seed's vehicle (lambda a_max - 2 b_max z'_d >= 0) the maximum is Eq. 146-147:
-  // g_h1 at t = 0 is da f2/a; pTM = that + dN + D + eta a_max + mu phi lambda a_max + mu^2 phi^2 b_max.
+  // g_h1 at t = 0 is da f2/a; pTM = that + dN + D + eta a_max + mu phi lambda a_max + mu^2 phi^2
+  // b_max.
   VehicleParams v;
   DepthPlan p;
   ASSERT_EQ(DepthPlan::compute(v.model, v.time_optimal, v.trajectory, {}, 8, p), PlanError::Ok);
@@ -196,9 +203,10 @@ TEST(Margins, SeedVehicleFormula147) {
   std::string why;
   ASSERT_TRUE(thrust_margins(v, v.time_optimal, p, 2.0, r, why));
   const double a_max = 106.8, b_max = 62.4;
-  const double expect = 17.8 * 52 / 89 + 0 + 5 + 0.001 * a_max + 2 * 0.1 * 5 * a_max + 4 * 0.01 * b_max;
+  const double expect =
+      17.8 * 52 / 89 + 0 + 5 + 0.001 * a_max + 2 * 0.1 * 5 * a_max + 4 * 0.01 * b_max;
   EXPECT_NEAR(r.ptm_n, expect, 1e-9);
-  EXPECT_NEAR(r.u_high_n, 58 + expect, 1e-9);   // Eq. 183
+  EXPECT_NEAR(r.u_high_n, 58 + expect, 1e-9);    // Eq. 183
   EXPECT_NEAR(r.u_low_n, -45 + r.ntm_n, 1e-12);  // Eq. 184
   EXPECT_LT(r.ntm_n, 0);
 }
@@ -206,7 +214,8 @@ TEST(Margins, SeedVehicleFormula147) {
 TEST(Margins, RejectsAscentAndBadMu) {
   VehicleParams v;
   DepthPlan p;
-  ASSERT_EQ(DepthPlan::compute(v.model, v.time_optimal, v.trajectory, {0, 8, 0}, 0, p), PlanError::Ok);
+  ASSERT_EQ(DepthPlan::compute(v.model, v.time_optimal, v.trajectory, {0, 8, 0}, 0, p),
+            PlanError::Ok);
   MarginResult r;
   std::string why;
   EXPECT_FALSE(thrust_margins(v, v.time_optimal, p, 2.0, r, why));

@@ -78,12 +78,13 @@ TEST(PlanII, MatchesEquations77To84) {
   const double f2 = 52;
   const double f1 = -51;
   const double ze = 2;
-  const double gamma = f2 / -f1;                                    // Eq. 77
-  const double h = std::exp(2 * b / a * (ze + a / b * std::log(2)));  // Eq. 78 with c1=0, c2=-a/b ln2
-  const double n = (gamma + 0.5 * h - 1) / (gamma + 1);             // Eq. 81
-  const double x = n + std::sqrt(n * n - 1);                        // Eq. 83
-  const double t1 = a / (2 * std::sqrt(b * f2)) * std::log(x);      // Eq. 84
-  const double v1 = std::sqrt(f2 / b) * (x - 1) / (x + 1);          // Eq. 70
+  const double gamma = f2 / -f1;  // Eq. 77
+  const double h =
+      std::exp(2 * b / a * (ze + a / b * std::log(2)));         // Eq. 78 with c1=0, c2=-a/b ln2
+  const double n = (gamma + 0.5 * h - 1) / (gamma + 1);         // Eq. 81
+  const double x = n + std::sqrt(n * n - 1);                    // Eq. 83
+  const double t1 = a / (2 * std::sqrt(b * f2)) * std::log(x);  // Eq. 84
+  const double v1 = std::sqrt(f2 / b) * (x - 1) / (x + 1);      // Eq. 70
   const double t3 = a / std::sqrt(-b * f1) * std::atan(v1 / std::sqrt(-f1 / b)) + t1;  // Eq. 71
   const auto m = plan(ze, kTot, Continuity::Paper).milestones();
   EXPECT_NEAR(m.t1_s, t1, 1e-12);
@@ -165,10 +166,13 @@ TEST(BeyondSeed, VeryLongDescentIsFinite) {
 TEST(Errors, RejectsBadInput) {
   DepthPlan p;
   TrajectoryOptions o;
-  EXPECT_EQ(DepthPlan::compute(DepthModel{}, kTot, o, {0, 0, 0}, NAN, p), PlanError::NonFiniteInput);
-  EXPECT_EQ(DepthPlan::compute(DepthModel{}, kTot, o, {0, INFINITY, 0}, 1, p), PlanError::NonFiniteInput);
+  EXPECT_EQ(DepthPlan::compute(DepthModel{}, kTot, o, {0, 0, 0}, NAN, p),
+            PlanError::NonFiniteInput);
+  EXPECT_EQ(DepthPlan::compute(DepthModel{}, kTot, o, {0, INFINITY, 0}, 1, p),
+            PlanError::NonFiniteInput);
   EXPECT_EQ(DepthPlan::compute(DepthModel{-1, 52, 6}, kTot, o, {}, 1, p), PlanError::InvalidModel);
-  EXPECT_EQ(DepthPlan::compute(DepthModel{}, ForcePair{7, 58}, o, {}, 1, p), PlanError::InvalidForces);
+  EXPECT_EQ(DepthPlan::compute(DepthModel{}, ForcePair{7, 58}, o, {}, 1, p),
+            PlanError::InvalidForces);
   o.xi = 1.0;
   EXPECT_EQ(DepthPlan::compute(DepthModel{}, kTot, o, {}, 1, p), PlanError::InvalidXi);
   EXPECT_STRNE(describe(PlanError::InvalidForces), "");

@@ -145,7 +145,8 @@ TEST(DdsLoopback, DataCallbackWaitsForListenThenRunsOnceForWhatCameBefore) {
   ASSERT_TRUE(writer.write(to_msg(t, "uuv-a")));
   // The sample is in the reader, and the callback has not run.
   ASSERT_TRUE(eventually([&] { return reader.native()->get_unread_count() > 0; }, 5s));
-  std::this_thread::sleep_for(100ms);  // a callback that would run has had time to (no timing assert)
+  std::this_thread::sleep_for(
+      100ms);  // a callback that would run has had time to (no timing assert)
   EXPECT_EQ(calls.load(), 0);
   reader.listen();
   EXPECT_EQ(calls.load(), 1);  // at once, in this thread, for the sample that came before
@@ -194,7 +195,7 @@ TEST(DdsLoopback, TakeAllWithMetaNamesTheWriterOfEverySample) {
   for (std::size_t i = 0; i < got.size(); ++i) {
     ASSERT_TRUE(meta[i].writer == ga || meta[i].writer == gb);
     EXPECT_EQ(meta[i].writer == gb, got[i].seq() >= 1000u);  // the sample came from that writer
-    EXPECT_GT(meta[i].writer_seq, last[meta[i].writer]);      // per-writer order
+    EXPECT_GT(meta[i].writer_seq, last[meta[i].writer]);     // per-writer order
     last[meta[i].writer] = meta[i].writer_seq;
   }
 }

@@ -2,14 +2,14 @@
 // bookkeeping (synthetic time points), the stall detector, the endpoint rule, dispatch and
 // the JSON report.
 #include <gtest/gtest.h>
+#include <spdlog/sinks/null_sink.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-#include <nlohmann/json.hpp>
-#include <spdlog/sinks/null_sink.h>
 
 #include "uuv/service/runtime.hpp"
 #include "uuv/service/thrust_input.hpp"
@@ -79,8 +79,8 @@ TEST(Endpoints, PeriodicDeadlineRule) {
   r = periodic_endpoint(ctx, uuv::dds::Role::kReader);
   const auto w = periodic_endpoint(ctx, uuv::dds::Role::kWriter);
   EXPECT_EQ(*r.qos, uuv::dds::QosClass::kPeriodicLockstep);
-  EXPECT_EQ(*r.deadline, uuv::dds::kNoDeadline);              // lockstep readers request none
-  EXPECT_EQ(*w.deadline, uuv::dds::kNoDeadline);              // and writers offer none
+  EXPECT_EQ(*r.deadline, uuv::dds::kNoDeadline);  // lockstep readers request none
+  EXPECT_EQ(*w.deadline, uuv::dds::kNoDeadline);  // and writers offer none
   EXPECT_EQ(*monitor_endpoint(ctx).deadline, uuv::dds::kNoDeadline);
 }
 
@@ -140,7 +140,8 @@ TEST(Report, WritesAFileAndLogsAnUnwritablePath) {
 TEST(SpeedMeter, StackTimeOverWallTime) {
   SpeedMeter m;
   EXPECT_FALSE(m.valid());
-  for (Nanos k = 0; k <= 100; ++k) m.on_state(k * 10'000'000, 5'000'000'000 + k * 200'000);  // 200 us per 10 ms step
+  for (Nanos k = 0; k <= 100; ++k)
+    m.on_state(k * 10'000'000, 5'000'000'000 + k * 200'000);  // 200 us per 10 ms step
   ASSERT_TRUE(m.valid());
   EXPECT_DOUBLE_EQ(m.sim_s(), 1.0);
   EXPECT_DOUBLE_EQ(m.wall_s(), 0.02);
@@ -176,7 +177,8 @@ TEST(Guarded, LockstepStreamSurvivesLostSamplesAndRejectsOthers) {
   guard::Envelope env;
   guard::InnovationGate gate;
   gate.enabled = false;
-  StateInput in("uuv/vehicle_state", guard::StateGuard(env, guard::TimeRules{}, gate), 10'000'000, false);
+  StateInput in("uuv/vehicle_state", guard::StateGuard(env, guard::TimeRules{}, gate), 10'000'000,
+                false);
   StackClock clock(Clock::Lockstep);
   auto feed = [&](std::uint64_t k, std::uint8_t w, std::int64_t wseq) {
     const Input r = in.check(state_k(k), meta_of(w, wseq), clock.now(), *log);
@@ -187,7 +189,7 @@ TEST(Guarded, LockstepStreamSurvivesLostSamplesAndRejectsOthers) {
   EXPECT_EQ(feed(0, 1, 1), Input::kRepeat);
   EXPECT_EQ(feed(1, 1, 2), Input::kAccepted);
   EXPECT_EQ(feed(32, 1, 33), Input::kAccepted);  // 30 states lost: 300 ms > max_future
-  stack::StateSample bad = state_k(5000);      // another writer, 50 s ahead
+  stack::StateSample bad = state_k(5000);        // another writer, 50 s ahead
   EXPECT_EQ(in.check(bad, meta_of(2, 1), clock.now(), *log), Input::kRejected);
   Report rep("planner", Clock::Lockstep, 100);
   in.report(rep);
@@ -203,11 +205,13 @@ TEST(Guarded, LockstepRepeatsOfStateZeroAreNotLostSamples) {
   guard::TimeRules rules;
   rules.max_age_ns = 500'000'000;
   rules.max_future_ns = 100'000'000;
-  StateInput in("uuv/vehicle_state", guard::StateGuard(guard::Envelope{}, rules, gate), 10'000'000, false);
+  StateInput in("uuv/vehicle_state", guard::StateGuard(guard::Envelope{}, rules, gate), 10'000'000,
+                false);
   StackClock clock(Clock::Lockstep);
   ASSERT_EQ(in.check(state_k(0), meta_of(1, 1), clock.now(), *log), Input::kAccepted);
   clock.on_state(0);
-  for (std::int64_t w = 2; w <= 201; ++w) ASSERT_EQ(in.check(state_k(0), meta_of(1, w), clock.now(), *log), Input::kRepeat);
+  for (std::int64_t w = 2; w <= 201; ++w)
+    ASSERT_EQ(in.check(state_k(0), meta_of(1, w), clock.now(), *log), Input::kRepeat);
   EXPECT_EQ(in.check(state_k(1), meta_of(1, 202), clock.now(), *log), Input::kAccepted);
   EXPECT_EQ(in.rejected(), 0u);
 }
@@ -216,21 +220,26 @@ TEST(Guarded, LockstepRepeatsOfStateZeroAreNotLostSamples) {
 // asks for them (kReportOption / kDispatchOption); elsewhere they are unknown (exit 2).
 TEST(Run, RuntimeOptionsOnlyWhenAsked) {
   const std::string src = UUV_SOURCE_DIR;
-  const std::string veh = src + "/configs/vehicles/seamor.yaml", prof = src + "/configs/dds/profiles.xml";
-  auto call = [&](const std::string& name, std::vector<std::string> extra_args, unsigned extra, Context* seen) {
+  const std::string veh = src + "/configs/vehicles/seamor.yaml",
+                    prof = src + "/configs/dds/profiles.xml";
+  auto call = [&](const std::string& name, std::vector<std::string> extra_args, unsigned extra,
+                  Context* seen) {
     std::vector<std::string> args = {name, "--vehicle", veh, "--profiles", prof};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
-    return run(static_cast<int>(argv.size()), argv.data(), name, {},
-               [seen](Context& c) {
-                 if (seen != nullptr) *seen = c;
-                 return 0;
-               },
-               extra);
+    return run(
+        static_cast<int>(argv.size()), argv.data(), name, {},
+        [seen](Context& c) {
+          if (seen != nullptr) *seen = c;
+          return 0;
+        },
+        extra);
   };
   Context c;
-  EXPECT_EQ(call("opts_both", {"--report", "r.json", "--dispatch", "loop"}, kReportOption | kDispatchOption, &c), 0);
+  EXPECT_EQ(call("opts_both", {"--report", "r.json", "--dispatch", "loop"},
+                 kReportOption | kDispatchOption, &c),
+            0);
   EXPECT_EQ(c.report_file, "r.json");
   EXPECT_FALSE(c.listener_dispatch);
   EXPECT_EQ(call("opts_default", {}, kReportOption | kDispatchOption, &c), 0);

@@ -6,8 +6,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string yaml = uuv::fuzz::text(data, size);
-  uuv::fuzz::expect_only<uuv::config::ConfigError>("driver config", [&] {
-    (void)uuv::driver::parse_driver_config(yaml, "fuzz_driver.yaml");
-  });
+  uuv::fuzz::expect_only<uuv::config::ConfigError>(
+      "driver config", [&] { (void)uuv::driver::parse_driver_config(yaml, "fuzz_driver.yaml"); });
   return 0;
 }

@@ -11,7 +11,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const void* nul = std::memchr(data, 0, size);
-  const std::size_t idl_len = nul ? static_cast<std::size_t>(static_cast<const std::uint8_t*>(nul) - data) : size;
+  const std::size_t idl_len =
+      nul ? static_cast<std::size_t>(static_cast<const std::uint8_t*>(nul) - data) : size;
   const std::string idl(reinterpret_cast<const char*>(data), idl_len);
   const std::uint8_t* cdr = data + idl_len + (nul ? 1 : 0);
   const std::size_t cdr_len = size - idl_len - (nul ? 1 : 0);
@@ -27,7 +28,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (const std::string& name : types.struct_names()) {
       if (++n > 8) break;
       const auto res = uuv::mcap::cdr::decode(types, name, cdr, cdr_len);
-      if (!res.ok && res.error.empty()) uuv::fuzz::finding("cdr decode", "failed without a message");
+      if (!res.ok && res.error.empty())
+        uuv::fuzz::finding("cdr decode", "failed without a message");
       for (const auto& f : res.fields) (void)uuv::mcap::cdr::to_string(f.value);
     }
   });

@@ -32,7 +32,8 @@ static void one_line(std::string_view line) {
 
   proto::PwmFrame f;
   if (proto::decode_pwm(line, f) == proto::Status::kOk) {
-    if (f.count > proto::kMaxPwmChannels) uuv::fuzz::finding("$PWM decode", "count > kMaxPwmChannels");
+    if (f.count > proto::kMaxPwmChannels)
+      uuv::fuzz::finding("$PWM decode", "count > kMaxPwmChannels");
     const std::string again = proto::encode_pwm(f);
     proto::PwmFrame g;
     const proto::Status s = proto::decode_pwm(again, g);

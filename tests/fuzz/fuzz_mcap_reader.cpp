@@ -19,7 +19,8 @@ namespace {
 
 std::string temp_path(const char* tag) {
   const char* dir = std::getenv("TMPDIR");
-  return std::string(dir && *dir ? dir : "/tmp") + "/uuv_fuzz_mcap_" + std::to_string(::getpid()) + tag;
+  return std::string(dir && *dir ? dir : "/tmp") + "/uuv_fuzz_mcap_" + std::to_string(::getpid()) +
+         tag;
 }
 
 void read_everything(uuv::mcap::Reader& r) {
@@ -30,8 +31,10 @@ void read_everything(uuv::mcap::Reader& r) {
     ++n;
     if (m.schema == nullptr || m.schema->encoding != "omgidl") return true;
     auto p = parsed.find(m.schema->id);
-    if (p == parsed.end()) p = parsed.emplace(m.schema->id, types[m.schema->id].parse(m.schema->data_string())).first;
-    if (p->second) (void)uuv::mcap::cdr::decode(types[m.schema->id], m.schema->name, m.data, m.size);
+    if (p == parsed.end())
+      p = parsed.emplace(m.schema->id, types[m.schema->id].parse(m.schema->data_string())).first;
+    if (p->second)
+      (void)uuv::mcap::cdr::decode(types[m.schema->id], m.schema->name, m.data, m.size);
     return n < 100000;
   });
   (void)r.read_all(uuv::mcap::ReadOrder::File);
@@ -58,7 +61,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const uuv::mcap::RecoverResult res = uuv::mcap::recover(in, out);
     if (!res.ok) return;
     uuv::mcap::Reader r;
-    if (!r.open(out)) uuv::fuzz::finding("mcap recover", "recovered copy does not open: " + r.error());
+    if (!r.open(out))
+      uuv::fuzz::finding("mcap recover", "recovered copy does not open: " + r.error());
     std::uint64_t n = 0;
     const auto count = [&](const uuv::mcap::MessageView&) {
       ++n;
@@ -67,7 +71,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!r.read_messages(count))
       uuv::fuzz::finding("mcap recover", "recovered copy does not read: " + r.error());
     if (n != res.messages)
-      uuv::fuzz::finding("mcap recover", "recovered copy holds " + std::to_string(n) + " messages, recover() wrote " +
+      uuv::fuzz::finding("mcap recover", "recovered copy holds " + std::to_string(n) +
+                                             " messages, recover() wrote " +
                                              std::to_string(res.messages));
   });
   std::remove(out.c_str());

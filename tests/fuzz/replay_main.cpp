@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
   std::size_t n = 0;
   for (const fs::path& p : inputs) {
     std::ifstream f(p, std::ios::binary);
-    const std::vector<char> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const std::vector<char> bytes((std::istreambuf_iterator<char>(f)),
+                                  std::istreambuf_iterator<char>());
     std::fprintf(stderr, "replay %s (%zu bytes)\n", p.string().c_str(), bytes.size());
     LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
     ++n;

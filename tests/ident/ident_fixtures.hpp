@@ -15,7 +15,9 @@
 
 namespace uuv::ident::testing {
 
-inline std::string source(const std::string& rel) { return std::string(UUV_SOURCE_DIR) + "/" + rel; }
+inline std::string source(const std::string& rel) {
+  return std::string(UUV_SOURCE_DIR) + "/" + rel;
+}
 
 /// Test vehicles with published heave parameters (sources cited in each file's header):
 ///  seamor         — the seed's Table 6.1 (Chen et al. 2007): a 89, b 52, N 6
@@ -65,20 +67,21 @@ inline core::DepthModel wrong_guess(const core::DepthModel& m) {
 
 /// Issue 9's acceptance: a and b within 5 %, N within 0.3 newton or 10 % of N, whichever is larger,
 /// the true values inside the reported 95 % intervals.
-inline ::testing::AssertionResult within_acceptance(const Estimate& e, const core::DepthModel& truth) {
+inline ::testing::AssertionResult within_acceptance(const Estimate& e,
+                                                    const core::DepthModel& truth) {
   if (!e.ok) return ::testing::AssertionFailure() << "refused: " << e.reason;
   const double ea = std::fabs(e.model.a_kg - truth.a_kg) / truth.a_kg;
   const double eb = std::fabs(e.model.b_kg_per_m - truth.b_kg_per_m) / truth.b_kg_per_m;
   const double eN = std::fabs(e.model.N_n - truth.N_n);
   const double tolN = std::max(0.3, 0.1 * std::fabs(truth.N_n));  // [N]
   auto in = [](const Interval& i, double x) { return i.lo <= x && x <= i.hi; };
-  if (ea > 0.05 || eb > 0.05 || eN > tolN || !in(e.a_ci, truth.a_kg) || !in(e.b_ci, truth.b_kg_per_m) ||
-      !in(e.N_ci, truth.N_n))
+  if (ea > 0.05 || eb > 0.05 || eN > tolN || !in(e.a_ci, truth.a_kg) ||
+      !in(e.b_ci, truth.b_kg_per_m) || !in(e.N_ci, truth.N_n))
     return ::testing::AssertionFailure()
-           << "a " << e.model.a_kg << " [" << e.a_ci.lo << ", " << e.a_ci.hi << "] (true " << truth.a_kg
-           << "), b " << e.model.b_kg_per_m << " [" << e.b_ci.lo << ", " << e.b_ci.hi << "] (true "
-           << truth.b_kg_per_m << "), N " << e.model.N_n << " [" << e.N_ci.lo << ", " << e.N_ci.hi
-           << "] (true " << truth.N_n << ")";
+           << "a " << e.model.a_kg << " [" << e.a_ci.lo << ", " << e.a_ci.hi << "] (true "
+           << truth.a_kg << "), b " << e.model.b_kg_per_m << " [" << e.b_ci.lo << ", " << e.b_ci.hi
+           << "] (true " << truth.b_kg_per_m << "), N " << e.model.N_n << " [" << e.N_ci.lo << ", "
+           << e.N_ci.hi << "] (true " << truth.N_n << ")";
   return ::testing::AssertionSuccess();
 }
 

@@ -33,7 +33,9 @@ using Value = std::variant<double, std::int64_t, std::uint64_t, bool, std::strin
 // XCDR1 little-endian encoder of a parsed IDL struct; fields by name (others zero).
 class Encoder {
  public:
-  Encoder(const idl::TypeSet& ts, const std::map<std::string, Value>& f) : ts_(ts), f_(f) { b_ = {0x00, 0x01, 0x00, 0x00}; }
+  Encoder(const idl::TypeSet& ts, const std::map<std::string, Value>& f) : ts_(ts), f_(f) {
+    b_ = {0x00, 0x01, 0x00, 0x00};
+  }
   std::vector<std::uint8_t> encode(const idl::Struct& st) {
     for (const auto& m : st.members) put_dims(m.type, m.dims, 0, m.name);
     return b_;
@@ -47,7 +49,8 @@ class Encoder {
     align(n);
     for (std::size_t i = 0; i < n; ++i) b_.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
   }
-  void put_dims(const idl::TypeRef& t, const std::vector<std::uint32_t>& dims, std::size_t d, const std::string& name) {
+  void put_dims(const idl::TypeRef& t, const std::vector<std::uint32_t>& dims, std::size_t d,
+                const std::string& name) {
     if (d == dims.size()) return put(t, name);
     for (std::uint32_t i = 0; i < dims[d]; ++i) put_dims(t, dims, d + 1, "");
   }
@@ -63,7 +66,8 @@ class Encoder {
   std::uint64_t integer(const std::string& name) const {
     const auto it = f_.find(name);
     if (it == f_.end()) return 0;
-    if (const auto* i = std::get_if<std::int64_t>(&it->second)) return static_cast<std::uint64_t>(*i);
+    if (const auto* i = std::get_if<std::int64_t>(&it->second))
+      return static_cast<std::uint64_t>(*i);
     if (const auto* u = std::get_if<std::uint64_t>(&it->second)) return *u;
     if (const auto* b = std::get_if<bool>(&it->second)) return *b ? 1 : 0;
     return static_cast<std::uint64_t>(num(name));
@@ -94,10 +98,21 @@ class Encoder {
         return;
       case K::Primitive:
         switch (t.primitive) {
-          case P::Bool: case P::Octet: case P::Char: case P::Int8: case P::UInt8: return le(integer(name) & 0xFF, 1);
-          case P::Int16: case P::UInt16: return le(integer(name) & 0xFFFF, 2);
-          case P::Int32: case P::UInt32: return le(integer(name) & 0xFFFFFFFFu, 4);
-          case P::Int64: case P::UInt64: return le(integer(name), 8);
+          case P::Bool:
+          case P::Octet:
+          case P::Char:
+          case P::Int8:
+          case P::UInt8:
+            return le(integer(name) & 0xFF, 1);
+          case P::Int16:
+          case P::UInt16:
+            return le(integer(name) & 0xFFFF, 2);
+          case P::Int32:
+          case P::UInt32:
+            return le(integer(name) & 0xFFFFFFFFu, 4);
+          case P::Int64:
+          case P::UInt64:
+            return le(integer(name), 8);
           case P::Float: {
             const float x = static_cast<float>(num(name));
             std::uint32_t u;
@@ -119,8 +134,10 @@ class Encoder {
 };
 
 int usage() {
-  std::cerr << "usage: ident_recording_writer OUT.mcap --vehicle TRUE.yaml [--mission M.yaml | --hold-only]\n"
-               "       [--vehicle-id ID] [--other-id ID2] [--no-status] [--seed N] [--truncate FRACTION]\n"
+  std::cerr << "usage: ident_recording_writer OUT.mcap --vehicle TRUE.yaml [--mission M.yaml | "
+               "--hold-only]\n"
+               "       [--vehicle-id ID] [--other-id ID2] [--no-status] [--seed N] [--truncate "
+               "FRACTION]\n"
                "       [--duration S]\n";
   return 2;
 }
@@ -141,16 +158,26 @@ int main(int argc, char** argv) {
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     auto next = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
-    if (a == "--vehicle") vehicle_file = next();
-    else if (a == "--mission") mission_file = next();
-    else if (a == "--hold-only") hold_only = true;
-    else if (a == "--vehicle-id") id = next();
-    else if (a == "--other-id") other = next();
-    else if (a == "--no-status") status = false;
-    else if (a == "--seed") seed = std::stoull(next());
-    else if (a == "--truncate") truncate = std::stod(next());
-    else if (a == "--duration") duration = std::stod(next());
-    else return usage();
+    if (a == "--vehicle")
+      vehicle_file = next();
+    else if (a == "--mission")
+      mission_file = next();
+    else if (a == "--hold-only")
+      hold_only = true;
+    else if (a == "--vehicle-id")
+      id = next();
+    else if (a == "--other-id")
+      other = next();
+    else if (a == "--no-status")
+      status = false;
+    else if (a == "--seed")
+      seed = std::stoull(next());
+    else if (a == "--truncate")
+      truncate = std::stod(next());
+    else if (a == "--duration")
+      duration = std::stod(next());
+    else
+      return usage();
   }
   if (vehicle_file.empty() || (mission_file.empty() && !hold_only)) return usage();
   try {
@@ -200,7 +227,9 @@ int main(int argc, char** argv) {
       t.type = t.types.struct_names().back();
       const auto sid = w.add_schema(t.type, "omgidl", text);
       t.channel = w.add_channel(t.name, sid, "cdr",
-                                {{"qos", "- history: KEEP_LAST\n  reliability: RELIABLE\n  durability: VOLATILE\n  keyed: true\n"}});
+                                {{"qos",
+                                  "- history: KEEP_LAST\n  reliability: RELIABLE\n  durability: "
+                                  "VOLATILE\n  keyed: true\n"}});
     }
     const std::uint64_t base = 1'800'000'000'000'000'000ULL;  // log_time: a wall clock
     std::uint32_t seq = 0;
@@ -211,19 +240,31 @@ int main(int argc, char** argv) {
       const std::int64_t stamp = static_cast<std::int64_t>(k) * 10'000'000LL;  // lockstep clock
       for (const auto& vid : ids) {
         ++seq;
-        std::map<std::string, Value> st{{"vehicle_id", vid}, {"stamp_ns", stamp}, {"seq", std::uint64_t{k + 1}},
-                                        {"step_k", std::uint64_t{k}}, {"depth_m", smp.depth_m},
-                                        {"velocity_mps", smp.velocity_mps}, {"accel_mps2", smp.accel_mps2}};
-        std::map<std::string, Value> cmd{{"vehicle_id", vid}, {"stamp_ns", stamp}, {"seq", std::uint64_t{k + 1}},
-                                         {"heave_force_n", smp.force_n}, {"mode", std::uint64_t{1}},
-                                         {"state_seq", std::uint64_t{k + 1}}, {"state_step_k", std::uint64_t{k}},
+        std::map<std::string, Value> st{
+            {"vehicle_id", vid},           {"stamp_ns", stamp},
+            {"seq", std::uint64_t{k + 1}}, {"step_k", std::uint64_t{k}},
+            {"depth_m", smp.depth_m},      {"velocity_mps", smp.velocity_mps},
+            {"accel_mps2", smp.accel_mps2}};
+        std::map<std::string, Value> cmd{{"vehicle_id", vid},
+                                         {"stamp_ns", stamp},
+                                         {"seq", std::uint64_t{k + 1}},
+                                         {"heave_force_n", smp.force_n},
+                                         {"mode", std::uint64_t{1}},
+                                         {"state_seq", std::uint64_t{k + 1}},
+                                         {"state_step_k", std::uint64_t{k}},
                                          {"state_stamp_ns", stamp}};
-        std::map<std::string, Value> ts{{"vehicle_id", vid}, {"stamp_ns", stamp}, {"seq", std::uint64_t{k + 1}},
-                                        {"armed", true}, {"neutral", false}, {"commanded_force_n", smp.force_n},
-                                        {"applied_force_n", smp.force_n}, {"command_seq", std::uint64_t{k + 1}}};
+        std::map<std::string, Value> ts{{"vehicle_id", vid},
+                                        {"stamp_ns", stamp},
+                                        {"seq", std::uint64_t{k + 1}},
+                                        {"armed", true},
+                                        {"neutral", false},
+                                        {"commanded_force_n", smp.force_n},
+                                        {"applied_force_n", smp.force_n},
+                                        {"command_seq", std::uint64_t{k + 1}}};
         const std::map<std::string, Value>* fields[3] = {&st, &cmd, &ts};
         for (std::size_t i = 0; i < topics.size(); ++i) {
-          const auto payload = Encoder(topics[i].types, *fields[i]).encode(*topics[i].types.find_struct(topics[i].type));
+          const auto payload = Encoder(topics[i].types, *fields[i])
+                                   .encode(*topics[i].types.find_struct(topics[i].type));
           const std::uint64_t lt = base + static_cast<std::uint64_t>(stamp) + 200'000ULL * (i + 1);
           w.write(topics[i].channel, seq, lt, base + static_cast<std::uint64_t>(stamp), payload);
         }
@@ -232,11 +273,14 @@ int main(int argc, char** argv) {
     w.close();
     if (truncate < 1.0) {
       std::ifstream in(path, std::ios::binary);
-      std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+      std::vector<char> bytes((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
       std::ofstream(out, std::ios::binary)
-          .write(bytes.data(), static_cast<std::streamsize>(static_cast<double>(bytes.size()) * truncate));
+          .write(bytes.data(),
+                 static_cast<std::streamsize>(static_cast<double>(bytes.size()) * truncate));
     }
-    std::printf("%zu states of %.1f s written to %s\n", d.samples.size(), d.samples.back().t_s, out.c_str());
+    std::printf("%zu states of %.1f s written to %s\n", d.samples.size(), d.samples.back().t_s,
+                out.c_str());
   } catch (const std::exception& e) {
     std::cerr << "ident_recording_writer: " << e.what() << "\n";
     return 2;

@@ -20,10 +20,12 @@ TEST_P(IdentVehicle, IdentifyMissionWithSensorModelMeetsTheAcceptance) {
   const Dive d = identify_dive(v, SensorModel{});
   ASSERT_TRUE(d.ok) << d.error;
   const Estimate e = estimate(to_record(d), wrong_guess(v.model));
-  std::printf("%s: a %.3f [%.3f, %.3f] b %.3f [%.3f, %.3f] N %.3f [%.3f, %.3f] rmse %.2f mm cond %.3g, %zu samples %zu windows %d it\n",
-              GetParam().c_str(), e.model.a_kg, e.a_ci.lo, e.a_ci.hi, e.model.b_kg_per_m, e.b_ci.lo, e.b_ci.hi,
-              e.model.N_n, e.N_ci.lo, e.N_ci.hi, 1e3 * e.fit_rmse_m, e.excitation.condition_number, e.samples,
-              e.windows, e.iterations);
+  std::printf(
+      "%s: a %.3f [%.3f, %.3f] b %.3f [%.3f, %.3f] N %.3f [%.3f, %.3f] rmse %.2f mm cond %.3g, %zu "
+      "samples %zu windows %d it\n",
+      GetParam().c_str(), e.model.a_kg, e.a_ci.lo, e.a_ci.hi, e.model.b_kg_per_m, e.b_ci.lo,
+      e.b_ci.hi, e.model.N_n, e.N_ci.lo, e.N_ci.hi, 1e3 * e.fit_rmse_m,
+      e.excitation.condition_number, e.samples, e.windows, e.iterations);
   EXPECT_TRUE(within_acceptance(e, v.model));
   EXPECT_LT(e.fit_rmse_m, 0.005);  // a few mm: the sensor noise after the filter
   EXPECT_LT(e.excitation.condition_number, 1e3);
@@ -38,8 +40,9 @@ TEST_P(IdentVehicle, IdentifyMissionWithSensorModelMeetsTheAcceptance) {
   const CheckResult c = check_vehicle(out);
   EXPECT_TRUE(c.flyable) << (c.errors.empty() ? "" : c.errors.front());
   for (const auto& w : c.warnings) std::printf("  warning: %s\n", w.c_str());
-  std::printf("  bounds: delta_a %.3f delta_b %.3f delta_N %.4f D %.3f (local missed force %.3f N)\n", b.delta_a_kg,
-              b.delta_b_kg_per_m, b.delta_N_n, b.D_n, e.local_force_max_n);
+  std::printf(
+      "  bounds: delta_a %.3f delta_b %.3f delta_N %.4f D %.3f (local missed force %.3f N)\n",
+      b.delta_a_kg, b.delta_b_kg_per_m, b.delta_N_n, b.D_n, e.local_force_max_n);
 }
 
 TEST_P(IdentVehicle, PerfectDepthGivesTheExactModel) {
@@ -108,7 +111,8 @@ TEST(IdentRefusal, SlowDescentOnlyCannotSeparateTheParameters) {
   const double u = v.model.N_n + v.model.b_kg_per_m * 0.3 * 0.3;
   DiveOptions o;
   o.sensor = SensorModel{};
-  const Dive d = fly_profile(Truth{v.model, {}, v.limits}, [&](double t) { return t < 0 ? 0.0 : u; }, 60.0, o);
+  const Dive d = fly_profile(
+      Truth{v.model, {}, v.limits}, [&](double t) { return t < 0 ? 0.0 : u; }, 60.0, o);
   const Estimate e = estimate(to_record(d), v.model);
   EXPECT_FALSE(e.ok);
   EXPECT_FALSE(e.reason.empty());
@@ -188,7 +192,8 @@ TEST(IdentBounds, RuleAndChecks) {
   c = check_vehicle(v);
   EXPECT_TRUE(c.flyable);
   ASSERT_FALSE(c.warnings.empty());
-  EXPECT_NE(c.warnings.front().find("exceeds thrust.limits.high"), std::string::npos) << c.warnings.front();
+  EXPECT_NE(c.warnings.front().find("exceeds thrust.limits.high"), std::string::npos)
+      << c.warnings.front();
 }
 
 }  // namespace
@@ -215,9 +220,11 @@ TEST(IdentDisturbance, SeedSinusoidalDisturbance) {
     const Dive d = fly_mission(v, Truth{v.model, var, v.limits}, identify_legs(), o);
     ASSERT_TRUE(d.ok) << name << ": " << d.error;
     const Estimate e = estimate(to_record(d), wrong_guess(v.model));
-    std::printf("%s + 2 N sin(2t): a %.3f [%.3f, %.3f] b %.3f [%.3f, %.3f] N %.3f [%.3f, %.3f] rmse %.2f mm D %.2f\n",
-                name.c_str(), e.model.a_kg, e.a_ci.lo, e.a_ci.hi, e.model.b_kg_per_m, e.b_ci.lo, e.b_ci.hi, e.model.N_n,
-                e.N_ci.lo, e.N_ci.hi, 1e3 * e.fit_rmse_m, derive_bounds(e).D_n);
+    std::printf(
+        "%s + 2 N sin(2t): a %.3f [%.3f, %.3f] b %.3f [%.3f, %.3f] N %.3f [%.3f, %.3f] rmse %.2f "
+        "mm D %.2f\n",
+        name.c_str(), e.model.a_kg, e.a_ci.lo, e.a_ci.hi, e.model.b_kg_per_m, e.b_ci.lo, e.b_ci.hi,
+        e.model.N_n, e.N_ci.lo, e.N_ci.hi, 1e3 * e.fit_rmse_m, derive_bounds(e).D_n);
     ASSERT_TRUE(e.ok) << name << ": " << e.reason;
     EXPECT_NEAR(e.model.a_kg, v.model.a_kg, 0.05 * v.model.a_kg) << name;
     EXPECT_NEAR(e.model.b_kg_per_m, v.model.b_kg_per_m, 0.05 * v.model.b_kg_per_m) << name;
@@ -244,11 +251,12 @@ TEST(IdentWrongGuess, SeamorFileFlyingOtherVehiclesStillIdentifiesThem) {
     DiveOptions o;
     o.sensor = SensorModel{};
     const Dive d = fly_mission(guess, Truth{truth.model, {}, truth.limits}, identify_legs(), o);
-    std::printf("%s flown with the Seamor file: %s, %.1f s recorded\n", name, d.ok ? "mission completed" : d.error.c_str(),
-                d.samples.back().t_s);
+    std::printf("%s flown with the Seamor file: %s, %.1f s recorded\n", name,
+                d.ok ? "mission completed" : d.error.c_str(), d.samples.back().t_s);
     const Estimate e = estimate(to_record(d), guess.model);
-    std::printf("  a %.3f [%.3f, %.3f] b %.3f [%.3f, %.3f] N %.3f [%.3f, %.3f]\n", e.model.a_kg, e.a_ci.lo, e.a_ci.hi,
-                e.model.b_kg_per_m, e.b_ci.lo, e.b_ci.hi, e.model.N_n, e.N_ci.lo, e.N_ci.hi);
+    std::printf("  a %.3f [%.3f, %.3f] b %.3f [%.3f, %.3f] N %.3f [%.3f, %.3f]\n", e.model.a_kg,
+                e.a_ci.lo, e.a_ci.hi, e.model.b_kg_per_m, e.b_ci.lo, e.b_ci.hi, e.model.N_n,
+                e.N_ci.lo, e.N_ci.hi);
     EXPECT_TRUE(within_acceptance(e, truth.model)) << name;
   }
 }

@@ -38,12 +38,12 @@ TEST(IdentMission, EveryTestVehicleFliesItCompletelyInsideTheBand) {
       if (s.leg >= 1) zmin_after_first = std::min(zmin_after_first, s.true_depth_m);
       vmax = std::max(vmax, std::fabs(s.true_velocity_mps));
     }
-    EXPECT_LE(zmax, 8.3) << name;            // overshoot of the 8 m legs stays small
+    EXPECT_LE(zmax, 8.3) << name;              // overshoot of the 8 m legs stays small
     EXPECT_GE(zmin_after_first, 0.7) << name;  // never back to the surface before the end
     EXPECT_GT(vmax, 0.3) << name;
     EXPECT_LT(d.samples.back().t_s, 240.0) << name;
-    std::printf("%s: %.1f s, max depth %.3f m, min depth after leg 0 %.3f m, max speed %.2f m/s\n", name.c_str(),
-                d.samples.back().t_s, zmax, zmin_after_first, vmax);
+    std::printf("%s: %.1f s, max depth %.3f m, min depth after leg 0 %.3f m, max speed %.2f m/s\n",
+                name.c_str(), d.samples.back().t_s, zmax, zmin_after_first, vmax);
   }
 }
 

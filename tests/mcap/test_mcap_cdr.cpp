@@ -28,8 +28,8 @@ namespace cdr = uuv::mcap::cdr;
 namespace {
 
 const std::string kIdlDir = std::string(UUV_SOURCE_DIR) + "/idl";
-const std::vector<std::string> kFiles = {"DepthGoal.idl",     "DepthSetpoint.idl",
-                                         "GoalStatus.idl",    "ThrustCommand.idl",
+const std::vector<std::string> kFiles = {"DepthGoal.idl",      "DepthSetpoint.idl",
+                                         "GoalStatus.idl",     "ThrustCommand.idl",
                                          "ThrusterStatus.idl", "VehicleState.idl"};
 
 class Bytes {
@@ -116,7 +116,8 @@ TEST(Idl, SelfContainedTextInlinesCommonAndDropsDirectives) {
       EXPECT_FALSE(k != std::string::npos && line[k] == '#') << line;
     }
     EXPECT_NE(text.find("typedef string<32> VehicleId;"), std::string::npos);
-    EXPECT_EQ(text.find("typedef string<32> VehicleId;"), text.rfind("typedef string<32> VehicleId;"));
+    EXPECT_EQ(text.find("typedef string<32> VehicleId;"),
+              text.rfind("typedef string<32> VehicleId;"));
     EXPECT_NE(text.find("enum ControllerMode"), std::string::npos);
     const std::string type = "uuv::msg::" + f.substr(0, f.size() - 4);
     EXPECT_EQ(idl::top_level_type(text), type);
@@ -154,7 +155,7 @@ TEST(Idl, CommonTypes) {
 TEST(Idl, SubsetFeaturesAndErrors) {
   idl::TypeSet ts;
   std::string err;
-  ASSERT_TRUE(ts.parse(R"(
+  const char* text = R"(
     /* block
        comment */
     #pragma once
@@ -172,7 +173,8 @@ TEST(Idl, SubsetFeaturesAndErrors) {
         string<8> s, t;
       };
     }; };
-  )", &err)) << err;
+  )";
+  ASSERT_TRUE(ts.parse(text, &err)) << err;
   const auto* o = ts.find_struct("a::b::Outer");
   ASSERT_NE(o, nullptr);
   ASSERT_EQ(o->members.size(), 8u);
@@ -184,30 +186,37 @@ TEST(Idl, SubsetFeaturesAndErrors) {
 
   // CDR_LE body; offsets relative to the body:
   Bytes b(true);
-  b.str("n");                              // 0: len=2, 'n', NUL -> 6
-  b.u8(0xFE);                              // 6: inner.i8 = -2
-  b.pad(1).u8(0x34).u8(0x12);              // 7: pad; 8: inner.us = 0x1234
-  b.pad(2).u32(0xFFFFFFFF);                // 10: pad 2; 12: inner.l = -1
-  b.i64(-5);                               // 16: inner.ll
-  b.u8('Z');                               // 24: inner.c
-  b.pad(3);                                // 25..27
-  { float f = 1.5f; std::uint32_t u; std::memcpy(&u, &f, 4); b.u32(u); }  // 28: inner.f
+  b.str("n");                  // 0: len=2, 'n', NUL -> 6
+  b.u8(0xFE);                  // 6: inner.i8 = -2
+  b.pad(1).u8(0x34).u8(0x12);  // 7: pad; 8: inner.us = 0x1234
+  b.pad(2).u32(0xFFFFFFFF);    // 10: pad 2; 12: inner.l = -1
+  b.i64(-5);                   // 16: inner.ll
+  b.u8('Z');                   // 24: inner.c
+  b.pad(3);                    // 25..27
+  {                            // 28: inner.f
+    float f = 1.5f;
+    std::uint32_t u;
+    std::memcpy(&u, &f, 4);
+    b.u32(u);
+  }
   EXPECT_EQ(b.body(), 32u);
-  b.f64(1).f64(2).f64(3);                  // 32: v[0..2]
-  b.u32(4);                                // 56: e = Y (4)
+  b.f64(1).f64(2).f64(3);                        // 32: v[0..2]
+  b.u32(4);                                      // 56: e = Y (4)
   for (std::uint8_t i = 0; i < 6; ++i) b.u8(i);  // 60: grid[2][3]
-  b.pad(2).u32(2);                         // 66: pad 2; 68: seq count = 2
-  b.u8(7).u8(0).u8(8).u8(0);               // 72: seq[0]=7, seq[1]=8
-  b.str("abc").str("");                    // 76: s; 84: t (len 1)
+  b.pad(2).u32(2);                               // 66: pad 2; 68: seq count = 2
+  b.u8(7).u8(0).u8(8).u8(0);                     // 72: seq[0]=7, seq[1]=8
+  b.str("abc").str("");                          // 76: s; 84: t (len 1)
   const auto r = cdr::decode(ts, "::a::b::Outer", b.bytes());
   ASSERT_TRUE(r.ok) << r.error;
   std::vector<std::string> got;
   for (const auto& f : r.fields) got.push_back(f.path + "=" + cdr::to_string(f.value));
-  EXPECT_EQ(got, (std::vector<std::string>{
-                     "name=n", "inner.i8=-2", "inner.us=4660", "inner.l=-1", "inner.ll=-5",
-                     "inner.c=Z", "inner.f=1.5", "v[0]=1", "v[1]=2", "v[2]=3", "e=Y",
-                     "grid[0][0]=0", "grid[0][1]=1", "grid[0][2]=2", "grid[1][0]=3",
-                     "grid[1][1]=4", "grid[1][2]=5", "seq[0]=7", "seq[1]=8", "s=abc", "t="}));
+  EXPECT_EQ(got, (std::vector<std::string>{"name=n",       "inner.i8=-2",  "inner.us=4660",
+                                           "inner.l=-1",   "inner.ll=-5",  "inner.c=Z",
+                                           "inner.f=1.5",  "v[0]=1",       "v[1]=2",
+                                           "v[2]=3",       "e=Y",          "grid[0][0]=0",
+                                           "grid[0][1]=1", "grid[0][2]=2", "grid[1][0]=3",
+                                           "grid[1][1]=4", "grid[1][2]=5", "seq[0]=7",
+                                           "seq[1]=8",     "s=abc",        "t="}));
 
   idl::TypeSet bad;
   EXPECT_FALSE(bad.parse("module m { struct S { Unknown x; }; };", &err));
@@ -226,44 +235,52 @@ TEST(Cdr, VehicleStateLittleAndBigEndian) {
   for (bool le : {true, false}) {
     SCOPED_TRACE(le ? "CDR_LE" : "CDR_BE");
     Bytes b(le);
-    b.str("auv-7");          // 0: len=6 | 4..9: "auv-7\0"
-    b.pad(6);                // 10..15 -> int64 at 16
-    b.i64(-1234567890123LL); // 16: stamp_ns
-    b.u64(42);               // 24: seq
-    b.u64(7);                // 32: step_k
-    b.f64(12.5);             // 40: depth_m
-    b.f64(-0.25);            // 48: velocity_mps
-    b.f64(0.125);            // 56: accel_mps2
-    b.u8(1);                 // 64: has_six_dof
-    b.pad(7);                // 65..71 -> double at 72
-    for (int i = 0; i < 6; ++i) b.f64(i + 0.5);    // 72..119: pose_m_rad[6]
-    for (int i = 0; i < 6; ++i) b.f64(-i - 1.0);   // 120..167: twist_mps_rps[6]
+    b.str("auv-7");                               // 0: len=6 | 4..9: "auv-7\0"
+    b.pad(6);                                     // 10..15 -> int64 at 16
+    b.i64(-1234567890123LL);                      // 16: stamp_ns
+    b.u64(42);                                    // 24: seq
+    b.u64(7);                                     // 32: step_k
+    b.f64(12.5);                                  // 40: depth_m
+    b.f64(-0.25);                                 // 48: velocity_mps
+    b.f64(0.125);                                 // 56: accel_mps2
+    b.u8(1);                                      // 64: has_six_dof
+    b.pad(7);                                     // 65..71 -> double at 72
+    for (int i = 0; i < 6; ++i) b.f64(i + 0.5);   // 72..119: pose_m_rad[6]
+    for (int i = 0; i < 6; ++i) b.f64(-i - 1.0);  // 120..167: twist_mps_rps[6]
     ASSERT_EQ(b.body(), 168u);
-    Expected want = {{"vehicle_id", "auv-7"}, {"stamp_ns", "-1234567890123"}, {"seq", "42"},
-                     {"step_k", "7"},         {"depth_m", "12.5"},            {"velocity_mps", "-0.25"},
+    Expected want = {{"vehicle_id", "auv-7"}, {"stamp_ns", "-1234567890123"},
+                     {"seq", "42"},           {"step_k", "7"},
+                     {"depth_m", "12.5"},     {"velocity_mps", "-0.25"},
                      {"accel_mps2", "0.125"}, {"has_six_dof", "true"}};
-    for (int i = 0; i < 6; ++i) want.push_back({"pose_m_rad[" + std::to_string(i) + "]", d(i + 0.5)});
-    for (int i = 0; i < 6; ++i) want.push_back({"twist_mps_rps[" + std::to_string(i) + "]", d(-i - 1.0)});
+    for (int i = 0; i < 6; ++i)
+      want.push_back({"pose_m_rad[" + std::to_string(i) + "]", d(i + 0.5)});
+    for (int i = 0; i < 6; ++i)
+      want.push_back({"twist_mps_rps[" + std::to_string(i) + "]", d(-i - 1.0)});
     expect_decoded("VehicleState.idl", "uuv::msg::VehicleState", b.bytes(), want);
   }
 }
 
 TEST(Cdr, DepthGoal) {
   Bytes b(true);
-  b.str("auv1");     // 0: len=5 | 4..8
-  b.pad(7);          // 9..15
-  b.i64(1000);       // 16: stamp_ns
-  b.u64(3);          // 24: seq
-  b.u32(17);         // 32: goal_id
-  b.pad(4);          // 36..39
-  b.f64(30.0);       // 40: depth_m
-  b.u32(2);          // 48: mode = TIMED_ARRIVAL
-  b.pad(4);          // 52..55
-  b.f64(120.0);      // 56: arrival_time_s
+  b.str("auv1");  // 0: len=5 | 4..8
+  b.pad(7);       // 9..15
+  b.i64(1000);    // 16: stamp_ns
+  b.u64(3);       // 24: seq
+  b.u32(17);      // 32: goal_id
+  b.pad(4);       // 36..39
+  b.f64(30.0);    // 40: depth_m
+  b.u32(2);       // 48: mode = TIMED_ARRIVAL
+  b.pad(4);       // 52..55
+  b.f64(120.0);   // 56: arrival_time_s
   ASSERT_EQ(b.body(), 64u);
   expect_decoded("DepthGoal.idl", "uuv::msg::DepthGoal", b.bytes(),
-                 {{"vehicle_id", "auv1"}, {"stamp_ns", "1000"}, {"seq", "3"}, {"goal_id", "17"},
-                  {"depth_m", "30"}, {"mode", "TIMED_ARRIVAL"}, {"arrival_time_s", "120"}});
+                 {{"vehicle_id", "auv1"},
+                  {"stamp_ns", "1000"},
+                  {"seq", "3"},
+                  {"goal_id", "17"},
+                  {"depth_m", "30"},
+                  {"mode", "TIMED_ARRIVAL"},
+                  {"arrival_time_s", "120"}});
 }
 
 TEST(Cdr, DepthSetpoint) {
@@ -280,9 +297,15 @@ TEST(Cdr, DepthSetpoint) {
   b.i64(9000000000LL);   // 72: valid_until_ns
   ASSERT_EQ(b.body(), 80u);
   expect_decoded("DepthSetpoint.idl", "uuv::msg::DepthSetpoint", b.bytes(),
-                 {{"vehicle_id", "auv1"}, {"stamp_ns", "5"}, {"seq", "6"}, {"goal_id", "17"},
-                  {"segment_index", "2"}, {"depth_m", "10"}, {"velocity_mps", "0.5"},
-                  {"accel_mps2", d(-0.05)}, {"thrust_ff_n", "12.75"},
+                 {{"vehicle_id", "auv1"},
+                  {"stamp_ns", "5"},
+                  {"seq", "6"},
+                  {"goal_id", "17"},
+                  {"segment_index", "2"},
+                  {"depth_m", "10"},
+                  {"velocity_mps", "0.5"},
+                  {"accel_mps2", d(-0.05)},
+                  {"thrust_ff_n", "12.75"},
                   {"valid_until_ns", "9000000000"}});
 }
 
@@ -290,38 +313,51 @@ TEST(Cdr, GoalStatusLittleAndBigEndian) {
   for (bool le : {true, false}) {
     SCOPED_TRACE(le ? "CDR_LE" : "CDR_BE");
     Bytes b(le);
-    b.str("auv1").pad(7);          // 0..8 string, 9..15 pad
-    b.i64(77);                     // 16: stamp_ns
-    b.u64(8);                      // 24: seq
-    b.u32(17);                     // 32: goal_id
-    b.u32(1);                      // 36: state = REJECTED
-    b.str("depth out of range");   // 40: len=19 | 44..62 chars+NUL
-    b.pad(1);                      // 63
-    b.f64(350.0);                  // 64: target_depth_m
-    b.u32(1);                      // 72: mode = ENERGY_SAVING
-    b.pad(4);                      // 76..79
-    b.f64(10.5);                   // 80: plan_start_s
-    b.f64(99.25);                  // 88: planned_arrival_s
+    b.str("auv1").pad(7);         // 0..8 string, 9..15 pad
+    b.i64(77);                    // 16: stamp_ns
+    b.u64(8);                     // 24: seq
+    b.u32(17);                    // 32: goal_id
+    b.u32(1);                     // 36: state = REJECTED
+    b.str("depth out of range");  // 40: len=19 | 44..62 chars+NUL
+    b.pad(1);                     // 63
+    b.f64(350.0);                 // 64: target_depth_m
+    b.u32(1);                     // 72: mode = ENERGY_SAVING
+    b.pad(4);                     // 76..79
+    b.f64(10.5);                  // 80: plan_start_s
+    b.f64(99.25);                 // 88: planned_arrival_s
     ASSERT_EQ(b.body(), 96u);
     expect_decoded("GoalStatus.idl", "uuv::msg::GoalStatus", b.bytes(),
-                   {{"vehicle_id", "auv1"}, {"stamp_ns", "77"}, {"seq", "8"}, {"goal_id", "17"},
-                    {"state", "REJECTED"}, {"reason", "depth out of range"},
-                    {"target_depth_m", "350"}, {"mode", "ENERGY_SAVING"},
-                    {"plan_start_s", "10.5"}, {"planned_arrival_s", "99.25"}});
+                   {{"vehicle_id", "auv1"},
+                    {"stamp_ns", "77"},
+                    {"seq", "8"},
+                    {"goal_id", "17"},
+                    {"state", "REJECTED"},
+                    {"reason", "depth out of range"},
+                    {"target_depth_m", "350"},
+                    {"mode", "ENERGY_SAVING"},
+                    {"plan_start_s", "10.5"},
+                    {"planned_arrival_s", "99.25"}});
   }
   // empty reason (len 1 = just the NUL) shifts the layout
   Bytes b(true);
   b.str("auv1").pad(7).i64(1).u64(2).u32(3).u32(2);  // ..36: state = ACTIVE
-  b.str("");          // 40: len=1 | 44: NUL
-  b.pad(3);           // 45..47
-  b.f64(5.0);         // 48: target_depth_m
-  b.u32(0);           // 56: mode = TIME_OPTIMAL
-  b.pad(4).f64(1.0).f64(2.0);  // 60..63 pad; 64; 72
+  b.str("");                                         // 40: len=1 | 44: NUL
+  b.pad(3);                                          // 45..47
+  b.f64(5.0);                                        // 48: target_depth_m
+  b.u32(0);                                          // 56: mode = TIME_OPTIMAL
+  b.pad(4).f64(1.0).f64(2.0);                        // 60..63 pad; 64; 72
   ASSERT_EQ(b.body(), 80u);
   expect_decoded("GoalStatus.idl", "uuv::msg::GoalStatus", b.bytes(),
-                 {{"vehicle_id", "auv1"}, {"stamp_ns", "1"}, {"seq", "2"}, {"goal_id", "3"},
-                  {"state", "ACTIVE"}, {"reason", ""}, {"target_depth_m", "5"},
-                  {"mode", "TIME_OPTIMAL"}, {"plan_start_s", "1"}, {"planned_arrival_s", "2"}});
+                 {{"vehicle_id", "auv1"},
+                  {"stamp_ns", "1"},
+                  {"seq", "2"},
+                  {"goal_id", "3"},
+                  {"state", "ACTIVE"},
+                  {"reason", ""},
+                  {"target_depth_m", "5"},
+                  {"mode", "TIME_OPTIMAL"},
+                  {"plan_start_s", "1"},
+                  {"planned_arrival_s", "2"}});
 }
 
 TEST(Cdr, ThrustCommand) {
@@ -339,32 +375,44 @@ TEST(Cdr, ThrustCommand) {
   b.u64(0);              // 80: setpoint_seq
   ASSERT_EQ(b.body(), 88u);
   expect_decoded("ThrustCommand.idl", "uuv::msg::ThrustCommand", b.bytes(),
-                 {{"vehicle_id", "auv1"}, {"stamp_ns", "100"}, {"seq", "9"},
-                  {"heave_force_n", "-42.5"}, {"mode", "FAILSAFE_NO_SETPOINT"},
-                  {"s_mps", d(0.01)}, {"state_seq", "41"}, {"state_step_k", "1041"},
-                  {"state_stamp_ns", "-3"}, {"setpoint_seq", "0"}});
+                 {{"vehicle_id", "auv1"},
+                  {"stamp_ns", "100"},
+                  {"seq", "9"},
+                  {"heave_force_n", "-42.5"},
+                  {"mode", "FAILSAFE_NO_SETPOINT"},
+                  {"s_mps", d(0.01)},
+                  {"state_seq", "41"},
+                  {"state_step_k", "1041"},
+                  {"state_stamp_ns", "-3"},
+                  {"setpoint_seq", "0"}});
 }
 
 TEST(Cdr, ThrusterStatusFromRawHex) {
   // Fully literal bytes (CDR_LE), no helper at all.
   const std::vector<std::uint8_t> bytes = {
-      0x00, 0x01, 0x00, 0x00,                          // encapsulation CDR_LE, options 0
-      0x05, 0x00, 0x00, 0x00, 'a', 'u', 'v', '1', 0x00, // 0: vehicle_id len 5 "auv1\0"
-      0, 0, 0, 0, 0, 0, 0,                             // 9..15 pad
-      0x10, 0x27, 0, 0, 0, 0, 0, 0,                    // 16: stamp_ns = 10000
-      0x02, 0, 0, 0, 0, 0, 0, 0,                       // 24: seq = 2
-      0x01,                                            // 32: armed = true
-      0x00,                                            // 33: neutral = false
-      0x01,                                            // 34: saturated = true
-      0, 0, 0, 0, 0,                                   // 35..39 pad
-      0, 0, 0, 0, 0, 0, 0x59, 0x40,                    // 40: commanded_force_n = 100.0
-      0, 0, 0, 0, 0, 0, 0x54, 0xC0,                    // 48: applied_force_n = -80.0
-      0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF,  // 56: command_seq = 2^64-1
+      0x00, 0x01, 0x00, 0x00,                                // encapsulation CDR_LE, options 0
+      0x05, 0x00, 0x00, 0x00, 'a',  'u',  'v',  '1',  0x00,  // 0: vehicle_id len 5 "auv1\0"
+      0,    0,    0,    0,    0,    0,    0,                 // 9..15 pad
+      0x10, 0x27, 0,    0,    0,    0,    0,    0,           // 16: stamp_ns = 10000
+      0x02, 0,    0,    0,    0,    0,    0,    0,           // 24: seq = 2
+      0x01,                                                  // 32: armed = true
+      0x00,                                                  // 33: neutral = false
+      0x01,                                                  // 34: saturated = true
+      0,    0,    0,    0,    0,                             // 35..39 pad
+      0,    0,    0,    0,    0,    0,    0x59, 0x40,        // 40: commanded_force_n = 100.0
+      0,    0,    0,    0,    0,    0,    0x54, 0xC0,        // 48: applied_force_n = -80.0
+      0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF, 0xFF,        // 56: command_seq = 2^64-1
   };
   expect_decoded("ThrusterStatus.idl", "uuv::msg::ThrusterStatus", bytes,
-                 {{"vehicle_id", "auv1"}, {"stamp_ns", "10000"}, {"seq", "2"}, {"armed", "true"},
-                  {"neutral", "false"}, {"saturated", "true"}, {"commanded_force_n", "100"},
-                  {"applied_force_n", "-80"}, {"command_seq", "18446744073709551615"}});
+                 {{"vehicle_id", "auv1"},
+                  {"stamp_ns", "10000"},
+                  {"seq", "2"},
+                  {"armed", "true"},
+                  {"neutral", "false"},
+                  {"saturated", "true"},
+                  {"commanded_force_n", "100"},
+                  {"applied_force_n", "-80"},
+                  {"command_seq", "18446744073709551615"}});
 }
 
 TEST(Cdr, ErrorsAreReportedNotCrashed) {

@@ -289,7 +289,8 @@ TEST(McapWriter, MessagesInClosedChunksExcludeTheOpenChunk) {
   std::uint32_t chunks = 0;
   for (std::uint32_t i = 0; i < 95; ++i) {
     w.write(c, i, 1'000'000ULL * i, 0, payload.data(), payload.size());
-    if (w.chunk_count() != chunks) {  // this write closed a chunk by time: its message is in the next
+    if (w.chunk_count() !=
+        chunks) {  // this write closed a chunk by time: its message is in the next
       chunks = w.chunk_count();
       EXPECT_EQ(w.messages_in_closed_chunks(), 10u * chunks) << "after message " << i;
       EXPECT_EQ(w.message_count(), 10u * chunks + 1);
@@ -319,7 +320,8 @@ TEST(McapWriter, FullDiskErrorNamesTheCause) {
     w.open("/dev/full");
     const auto c = w.add_channel("t", 0, "cdr");
     const std::vector<std::uint8_t> payload(64, 0xab);
-    for (std::uint32_t i = 0; i < 100; ++i) w.write(c, i, 1000u * i, 1000u * i, payload.data(), payload.size());
+    for (std::uint32_t i = 0; i < 100; ++i)
+      w.write(c, i, 1000u * i, 1000u * i, payload.data(), payload.size());
     w.close();
   } catch (const mc::Error& e) {
     what = e.what();
@@ -714,7 +716,8 @@ TEST(McapRobustness, MutatedValidFileNeverCrashes) {
   for (int round = 0; round < 400; ++round) {
     Bytes f = b;
     const int flips = 1 + static_cast<int>(rng() % 8);
-    for (int k = 0; k < flips; ++k) f[8 + rng() % (f.size() - 8)] = static_cast<std::uint8_t>(rng());
+    for (int k = 0; k < flips; ++k)
+      f[8 + rng() % (f.size() - 8)] = static_cast<std::uint8_t>(rng());
     const std::size_t len = round % 4 == 0 ? 8 + rng() % (f.size() - 8) : f.size();
     spit(bad, f, len);
     for (bool use_summary : {true, false}) {

@@ -24,8 +24,8 @@ TEST(DepthEstimator, NonFiniteReadingsNeverBecomeStates) {
   ASSERT_TRUE(e.tick(k++, 0.4, 400'000'000).has_value());
   // WHEN NaN / inf readings arrive
   for (const double bad : {NAN, INFINITY, -INFINITY}) {
-    EXPECT_EQ(e.on_reading(0.41, bad), k == 1 ? DepthEstimator::Event::kOutOfRange
-                                              : DepthEstimator::Event::kNone);
+    EXPECT_EQ(e.on_reading(0.41, bad),
+              k == 1 ? DepthEstimator::Event::kOutOfRange : DepthEstimator::Event::kNone);
     // THEN no state is produced until recover_readings good readings
     EXPECT_FALSE(e.tick(k, 0.42, 420'000'000).has_value());
     ++k;

@@ -67,8 +67,8 @@ TEST(DepthFilter, ProcessNoiseComposes) {
   const double q = 0.3, a = 0.013, b = 0.027;
   const DepthFilter::Mat3 F = DepthFilter::transition(b);
   const DepthFilter::Mat3 lhs = DepthFilter::process_noise(q, a + b);
-  const DepthFilter::Mat3 rhs = F * DepthFilter::process_noise(q, a) * F.transpose() +
-                   DepthFilter::process_noise(q, b);
+  const DepthFilter::Mat3 rhs =
+      F * DepthFilter::process_noise(q, a) * F.transpose() + DepthFilter::process_noise(q, b);
   EXPECT_LT((lhs - rhs).cwiseAbs().maxCoeff(), 1e-15);
 }
 

@@ -97,7 +97,7 @@ DiveErrors dive(std::uint64_t seed, double noise_m, double quant_m, bool plant_e
       fm.set_force(t, u);
     }
     if (i % 10 == 0) fm.set_force(t, u);  // renewed every control tick, like the commands
-    if ((2 * i) % 25 <= 1) {  // 80 Hz readings (every 12.5 ms, arriving at once)
+    if ((2 * i) % 25 <= 1) {              // 80 Hz readings (every 12.5 ms, arriving at once)
       double y = p.z + noise_m * normal(rng);
       if (quant_m > 0) y = quant_m * std::round(y / quant_m);
       for (DepthFilter* f : {&fm, &fc}) {
@@ -150,12 +150,13 @@ TEST(DepthModelFilter, SeededNoisyDivesWithPlantErrorsBeatConstantAcceleration) 
     EXPECT_LT(r.model.z_rms, 0.0015) << "seed " << seed;
     EXPECT_LT(r.model.v_rms, 0.015) << "seed " << seed;
     EXPECT_LT(r.model.v_max, 0.06) << "seed " << seed;
-    EXPECT_LT(r.model.v_rms, 0.5 * r.ca.v_rms) << "seed " << seed << ": constant acceleration "
-                                                << r.ca.v_rms;
+    EXPECT_LT(r.model.v_rms, 0.5 * r.ca.v_rms)
+        << "seed " << seed << ": constant acceleration " << r.ca.v_rms;
   }
-  std::printf("model filter, 20 seeded dives: worst depth RMS %.2f mm, velocity RMS %.1f mm/s, "
-              "velocity RMS / constant acceleration's %.2f\n",
-              1e3 * worst_z, 1e3 * worst_v, worst_ratio);
+  std::printf(
+      "model filter, 20 seeded dives: worst depth RMS %.2f mm, velocity RMS %.1f mm/s, "
+      "velocity RMS / constant acceleration's %.2f\n",
+      1e3 * worst_z, 1e3 * worst_v, worst_ratio);
 }
 
 TEST(DepthModelFilter, BiasConvergesToTheDisturbance) {

@@ -66,7 +66,9 @@ TEST(EscBridgeEmulation, InvertsAllocationAndCurve) {
     const double f = heave(rng);
     const std::string s = driver_sentence(p, f, k);
     double seen = NAN;
-    ASSERT_EQ(esc.feed(s.data(), s.size(), 0.001 * k, [&](const proto::PwmFrame&, double h) { seen = h; }), 1u);
+    ASSERT_EQ(esc.feed(s.data(), s.size(), 0.001 * k,
+                       [&](const proto::PwmFrame&, double h) { seen = h; }),
+              1u);
     const Allocation a = allocate(p.thrusters, f);
     const double want = a.heave_n;
     // Inside the deadband edge a small force maps to a pulse near the edge: the table
@@ -120,8 +122,8 @@ TEST(EscBridgeEmulation, BadLinesAreRejectedAndDoNotRefreshTheTimeout) {
   esc.feed(good.data(), good.size(), 0.0);
   std::string bad_sum = pwm(2, {1700, 1300});
   bad_sum[bad_sum.size() - 2] = bad_sum[bad_sum.size() - 2] == '0' ? '1' : '0';
-  const std::string three = pwm(3, {1700, 1300, 1500});     // wrong channel count
-  const std::string range = pwm(4, {2500, 1300});           // outside the curve
+  const std::string three = pwm(3, {1700, 1300, 1500});                 // wrong channel count
+  const std::string range = pwm(4, {2500, 1300});                       // outside the curve
   const std::string prs = proto::encode_pressure({1, 101325.0, 10.0});  // other sentence
   for (const std::string& l : {bad_sum, three, range, prs}) esc.feed(l.data(), l.size(), 0.04);
   EXPECT_EQ(esc.counters().rejected, 4u);
@@ -152,7 +154,7 @@ TEST(EscBridgeParams, ValidateNamesTheField) {
 
 TEST(PressureEmulation, SamplesAtTheRateWithLatencyAndInterpolates) {
   PressureEmulationParams p;
-  p.rate_hz = 50.0;   // every 20 ms
+  p.rate_hz = 50.0;  // every 20 ms
   p.latency_s = 0.03;
   PressureEmulation prs(p, {});
   // Truth: z = t (1 m/s) at 1 ms steps for 1 s.
@@ -166,8 +168,8 @@ TEST(PressureEmulation, SamplesAtTheRateWithLatencyAndInterpolates) {
       released_at.push_back(t);
     });
   }
-  EXPECT_EQ(prs.samples(), 51u);          // tau = 0, 0.02, ..., 1.0
-  ASSERT_EQ(out.size(), 49u);             // released by t = 1.0: tau <= 0.97
+  EXPECT_EQ(prs.samples(), 51u);  // tau = 0, 0.02, ..., 1.0
+  ASSERT_EQ(out.size(), 49u);     // released by t = 1.0: tau <= 0.97
   for (std::size_t i = 0; i < out.size(); ++i) {
     const double tau = 0.02 * static_cast<double>(i);
     EXPECT_EQ(out[i].t_ms, static_cast<std::uint32_t>(std::lround(tau * 1e3)));
@@ -183,7 +185,9 @@ TEST(PressureEmulation, MeasurementModelIsApplied) {
   PressureEmulation prs(p, [](double z) { return std::round(z * 100.0) / 100.0 + 0.5; });
   prs.on_truth(0.0, 1.234);
   double got = NAN;
-  prs.release(0.0, [&](const proto::PressureReading& r) { got = depth_from_pressure(p.fluid, r.pressure_pa); });
+  prs.release(0.0, [&](const proto::PressureReading& r) {
+    got = depth_from_pressure(p.fluid, r.pressure_pa);
+  });
   EXPECT_NEAR(got, 1.73, 1e-9);
 }
 

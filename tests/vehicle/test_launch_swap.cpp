@@ -67,7 +67,8 @@ TEST(LaunchSwap, VehicleSimAndVehicleDifferByOneServiceEach) {
     EXPECT_EQ(a[i]->args, b[i]->args) << a[i]->name;
   }
   // AND the simulator arms exactly like the driver
-  EXPECT_EQ(arming(*sim.find_service("plant_simulator")), arming(*hw.find_service("thruster_driver")));
+  EXPECT_EQ(arming(*sim.find_service("plant_simulator")),
+            arming(*hw.find_service("thruster_driver")));
   EXPECT_FALSE(arming(*sim.find_service("plant_simulator")).empty());
 }
 

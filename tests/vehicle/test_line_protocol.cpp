@@ -98,9 +98,9 @@ TEST(Pca9685, PrescaleAndCounts) {
   // 25 MHz / (4096 * 50 Hz) = 122.07 -> round 122 - 1 = 121 (0x79); real 50.028 Hz.
   EXPECT_EQ(pca::prescale_for(50.0), 121);
   EXPECT_NEAR(pca::frequency_for(121), 25e6 / (4096.0 * 122.0), 1e-12);
-  EXPECT_EQ(pca::prescale_for(1526.0), 3);   // datasheet maximum frequency
-  EXPECT_EQ(pca::prescale_for(24.0), 253);   // 25e6 / 98304 = 254.3 -> 254 - 1
-  EXPECT_EQ(pca::prescale_for(1.0), 255);    // clamped
+  EXPECT_EQ(pca::prescale_for(1526.0), 3);  // datasheet maximum frequency
+  EXPECT_EQ(pca::prescale_for(24.0), 253);  // 25e6 / 98304 = 254.3 -> 254 - 1
+  EXPECT_EQ(pca::prescale_for(1.0), 255);   // clamped
   const double f = pca::frequency_for(121);
   // 1500 us at 50.028 Hz: 1500e-6 * 50.028 * 4096 = 307.38 -> 307
   EXPECT_EQ(pca::off_count(1500.0, f), 307);

@@ -52,7 +52,8 @@ TEST(LockstepWait, TheFirstRepublishesOfStateZeroComeFastThenSlow) {
   w.begin(0, 0);
   EXPECT_EQ(w.poll(5 * kMs), LockstepWait::Action::kWait);
   EXPECT_EQ(w.wait_ns(5 * kMs), 10 * kMs);  // blocks no longer than the next fast re-send
-  for (Nanos t : {10 * kMs, 20 * kMs, 30 * kMs}) EXPECT_EQ(w.poll(t), LockstepWait::Action::kRepublish) << t;
+  for (Nanos t : {10 * kMs, 20 * kMs, 30 * kMs})
+    EXPECT_EQ(w.poll(t), LockstepWait::Action::kRepublish) << t;
   EXPECT_EQ(w.poll(40 * kMs), LockstepWait::Action::kWait);  // then every 100 ms
   EXPECT_EQ(w.wait_ns(40 * kMs), 100 * kMs);
   EXPECT_EQ(w.poll(129 * kMs), LockstepWait::Action::kWait);

@@ -41,8 +41,9 @@ TEST(Surface, NeutralThrustFromFiveMetresFloatsAtTheSurface) {
   EXPECT_NEAR(z_float, -0.2 * 6.0 / 206.124, 1e-12);  // 5.8 mm above z = 0
   // WHEN it is left at neutral thrust at 5 m for 120 s (100 Hz, the simulator's step)
   const FloatRun r = float_up(plant, 5.0, 120.0);
-  std::printf("from 5 m at 0 N: highest z %.4f m, after 120 s z = %.6f m (z_float %.6f m), v = %.2e\n",
-              r.z_min, r.z_end, z_float, r.v_end);
+  std::printf(
+      "from 5 m at 0 N: highest z %.4f m, after 120 s z = %.6f m (z_float %.6f m), v = %.2e\n",
+      r.z_min, r.z_end, z_float, r.v_end);
   // THEN it ends floating a few mm above z = 0, at rest, and never rose above the hull height
   EXPECT_NEAR(r.z_end, z_float, 1e-4);
   EXPECT_LT(r.z_end, 0.0);
@@ -121,13 +122,15 @@ trajectory: {xi: 0.996, continuity: smooth}
   const config::VehicleFile d = config::parse_vehicle_file(base, "v.yaml");
   EXPECT_EQ(d.surface.hull_height_m, 0.2);
   EXPECT_DOUBLE_EQ(d.surface.weight_n, 9.81 * 89.0);
-  const config::VehicleFile off = config::parse_vehicle_file(base + "surface: {hull_height: 0}\n", "v.yaml");
+  const config::VehicleFile off =
+      config::parse_vehicle_file(base + "surface: {hull_height: 0}\n", "v.yaml");
   EXPECT_FALSE(off.surface.enabled());
   try {
     config::parse_vehicle_file(base + "surface: {weight: -3}\n", "v.yaml");
     FAIL() << "negative weight accepted";
   } catch (const config::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("v.yaml:9: surface.weight"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("v.yaml:9: surface.weight"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(config::parse_vehicle_file(base + "surface: {hull: 1}\n", "v.yaml"),
                config::ConfigError);

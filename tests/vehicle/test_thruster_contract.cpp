@@ -275,8 +275,8 @@ TEST(SimVehicle, DoesNotMoveBeforeTheArmDelayEnds) {
 TEST(SimVehicle, RejectedCommandsNeverReachThePlant) {
   core::VehicleParams v;
   ContractParams cp = armed_params(0);
-  SimVehicle sim(make_plant(v, std::nullopt, {}, PlantOptions{}, [](const std::string&) {}), cp,
-                 v, 10 * kMs, 0.01);
+  SimVehicle sim(make_plant(v, std::nullopt, {}, PlantOptions{}, [](const std::string&) {}), cp, v,
+                 10 * kMs, 0.01);
   sim.thrust().start(0);
   stack::ThrustSample c;
   c.seq = 1;
@@ -339,8 +339,8 @@ TEST(SimVehicle, RealtimeCatchUpCoastsThroughMissedPeriods) {
 // e2e_skew_ahead: a consumer whose clock is d behind must see every state at least d old.)
 TEST(SimVehicle, RealtimeStampsNeverRunAheadOfTheClock) {
   core::VehicleParams v;
-  SimVehicle s(make_plant(v, std::nullopt, {}, PlantOptions{}, [](const std::string&) {}), armed_params(0), v,
-               10 * kMs, 0.01);
+  SimVehicle s(make_plant(v, std::nullopt, {}, PlantOptions{}, [](const std::string&) {}),
+               armed_params(0), v, 10 * kMs, 0.01);
   s.thrust().start(0);
   std::mt19937_64 rng(20261224);
   std::uniform_real_distribution<double> late(0.0, 1.0);
@@ -348,10 +348,12 @@ TEST(SimVehicle, RealtimeStampsNeverRunAheadOfTheClock) {
   std::uint64_t coasted = 0;
   for (int i = 0; i < 5000; ++i) {
     const double u = late(rng);  // mostly on time, 10 % up to 3.5 periods late
-    now = std::max(now, s.stamp(s.k() + 1)) + static_cast<Nanos>((u < 0.9 ? u * 0.5 : (u - 0.9) * 35.0) * kMs * 10);
+    now = std::max(now, s.stamp(s.k() + 1)) +
+          static_cast<Nanos>((u < 0.9 ? u * 0.5 : (u - 0.9) * 35.0) * kMs * 10);
     coasted += s.catch_up(now);
     ASSERT_LE(s.stamp(s.k() + 1), now) << "state " << s.k() + 1 << " would go out before its stamp";
-    ASSERT_GT(s.stamp(s.k() + 1), now - 10 * kMs) << "state " << s.k() + 1 << " more than a period old";
+    ASSERT_GT(s.stamp(s.k() + 1), now - 10 * kMs)
+        << "state " << s.k() + 1 << " more than a period old";
     s.tick(now, now);
     s.advance();
   }

@@ -43,7 +43,8 @@ TEST(ThrustCurve, InterpolationIsLinearAndAsymmetric) {
   EXPECT_EQ(c.max_forward_n(), 50.0);
   EXPECT_EQ(c.max_reverse_n(), -40.0);
   // Round trip.
-  for (double f : {-39.0, -12.3, -0.5, 0.7, 9.9, 42.0}) EXPECT_NEAR(c.force_n(c.pulse_us(f)), f, 1e-9);
+  for (double f : {-39.0, -12.3, -0.5, 0.7, 9.9, 42.0})
+    EXPECT_NEAR(c.force_n(c.pulse_us(f)), f, 1e-9);
   EXPECT_EQ(c.pulse_us_rounded(5.0), 1613);   // 1612.5 rounds half away from zero
   EXPECT_EQ(c.pulse_us_rounded(-5.0), 1388);  // 1387.5
 }

@@ -47,24 +47,29 @@ TEST(DriverConfig, ErrorsNameFileLineAndKey) {
                           "thrusters:\n"
                           "  - {name: a, channel: 3, direction: 1}\n"
                           "  - {name: b, channel: 3, direction: -1}\n";
-  EXPECT_NE(error_of([&] { driver::parse_driver_config(dup, "d.yaml"); }).find("channel used twice"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { driver::parse_driver_config(dup, "d.yaml"); }).find("channel used twice"),
+      std::string::npos);
   const std::string over = std::string(kCurve) +
                            "thrusters:\n"
                            "  - {name: a, channel: 0, direction: 1, max_force: 60}\n";
-  EXPECT_NE(error_of([&] { driver::parse_driver_config(over, "d.yaml"); })
-                .find("d.yaml:4: thrusters[0].max_force: must be in (0, 50]"),
+  EXPECT_NE(error_of([&] {
+              driver::parse_driver_config(over, "d.yaml");
+            }).find("d.yaml:4: thrusters[0].max_force: must be in (0, 50]"),
             std::string::npos);
   const std::string in_db =
       "thrust_curve:\n  points: [[1100, -40], [1490, -1], [1900, 50]]\nthrusters: []\n";
-  EXPECT_NE(error_of([&] { driver::parse_driver_config(in_db, "d.yaml"); })
-                .find("d.yaml:1: thrust_curve: point 1: inside the deadband"),
+  EXPECT_NE(error_of([&] {
+              driver::parse_driver_config(in_db, "d.yaml");
+            }).find("d.yaml:1: thrust_curve: point 1: inside the deadband"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { driver::parse_driver_config("thrusters: []\n", "d.yaml"); })
-                .find("missing required key"),
+  EXPECT_NE(error_of([&] {
+              driver::parse_driver_config("thrusters: []\n", "d.yaml");
+            }).find("missing required key"),
             std::string::npos);
-  EXPECT_NE(error_of([&] { driver::parse_driver_config(std::string(kCurve) + "thrusterz: 1\n", "d.yaml"); })
-                .find("d.yaml:3"),
+  EXPECT_NE(error_of([&] {
+              driver::parse_driver_config(std::string(kCurve) + "thrusterz: 1\n", "d.yaml");
+            }).find("d.yaml:3"),
             std::string::npos);
 }
 
@@ -82,22 +87,26 @@ TEST(SensorConfig, ShippedFileLoadsAndDefaults) {
   const auto d = depth_sensor::parse_sensor_config("", "empty.yaml");
   EXPECT_EQ(d.recover_readings, 3);
   EXPECT_TRUE(d.kalman.model.enabled) << "the model prediction is the default";
-  const auto ca = depth_sensor::parse_sensor_config("kalman:\n  prediction: constant-acceleration\n", "s.yaml");
+  const auto ca =
+      depth_sensor::parse_sensor_config("kalman:\n  prediction: constant-acceleration\n", "s.yaml");
   EXPECT_FALSE(ca.kalman.model.enabled);
 }
 
 TEST(SensorConfig, PredictionKeysAreChecked) {
-  EXPECT_EQ(error_of([] { depth_sensor::parse_sensor_config("kalman:\n  prediction: kinematic\n", "s.yaml"); }),
-            "s.yaml:2: kalman.prediction: must be model or constant-acceleration (got 'kinematic')");
-  EXPECT_EQ(error_of([] { depth_sensor::parse_sensor_config("kalman:\n  bias_psd: 0\n", "s.yaml"); }),
-            "s.yaml:2: kalman.bias_psd: must be > 0 (got 0)");
+  EXPECT_EQ(
+      error_of([] {
+        depth_sensor::parse_sensor_config("kalman:\n  prediction: kinematic\n", "s.yaml");
+      }),
+      "s.yaml:2: kalman.prediction: must be model or constant-acceleration (got 'kinematic')");
+  EXPECT_EQ(
+      error_of([] { depth_sensor::parse_sensor_config("kalman:\n  bias_psd: 0\n", "s.yaml"); }),
+      "s.yaml:2: kalman.bias_psd: must be > 0 (got 0)");
 }
 
 TEST(SensorConfig, ErrorsNameFileLineAndKey) {
-  EXPECT_EQ(error_of([] {
-              depth_sensor::parse_sensor_config("fluid:\n  density: -3\n", "s.yaml");
-            }),
-            "s.yaml:2: fluid.density: must be > 0 (got -3)");
+  EXPECT_EQ(
+      error_of([] { depth_sensor::parse_sensor_config("fluid:\n  density: -3\n", "s.yaml"); }),
+      "s.yaml:2: fluid.density: must be > 0 (got -3)");
   EXPECT_EQ(error_of([] {
               depth_sensor::parse_sensor_config(
                   "sensor:\n  min_pressure: 200000\n  max_pressure: 100000\n", "s.yaml");

@@ -47,8 +47,8 @@ int main(int argc, char** argv) {
         dds::EndpointOptions eo;
         eo.deadline = std::chrono::nanoseconds(ctx.deadline_ns());
         dds::Publisher<msg::ThrustCommand> pub(participant, eo);
-        if (!pub.wait_for_matched(1, std::chrono::milliseconds(
-                                         static_cast<long long>(wait_match_s * 1000)))) {
+        if (!pub.wait_for_matched(
+                1, std::chrono::milliseconds(static_cast<long long>(wait_match_s * 1000)))) {
           ctx.log->error("no thrust command reader matched within {:.3g} s", wait_match_s);
           return 1;
         }

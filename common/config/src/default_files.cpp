@@ -23,8 +23,9 @@ std::string data_dir() {
 std::string default_file(const std::string& relative, const std::string& option, std::string& why) {
   const std::string dir = data_dir();
   if (dir.empty()) {
-    why = "no " + option + " given and the location of this executable is unknown (/proc/self/exe); pass " +
-          option + " FILE";
+    why = "no " + option +
+          " given and the location of this executable is unknown (/proc/self/exe); pass " + option +
+          " FILE";
     return {};
   }
   const std::string path = (fs::path(dir) / relative).string();

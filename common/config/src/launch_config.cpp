@@ -204,7 +204,8 @@ LaunchSpec read_launch(const Node& root, const std::string& base_dir) {
   if (auto sec = root.find("security")) {
     const std::string dir = sec->as_string();
     if (dir.empty()) sec->fail("must name a keystore directory (uuv_keys init DIR)");
-    spec.security_dir = (fs::path(dir).is_absolute() ? fs::path(dir) : base / dir).lexically_normal().string();
+    spec.security_dir =
+        (fs::path(dir).is_absolute() ? fs::path(dir) : base / dir).lexically_normal().string();
   }
 
   spec.clock = root.at("clock").as_enum<Clock>(

@@ -273,12 +273,17 @@ class DocumentProbe : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
   void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
-  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { note(m); }
-  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    note(m);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
     note(m);
   }
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
     note(m);
   }
   void OnMapEnd() override {}
@@ -309,9 +314,10 @@ Node parse_text(const std::string& yaml_text, const std::string& name_for_errors
     throw ConfigError(name_for_errors, line_of(e.mark), "", "YAML error: " + e.msg);
   }
   if (probe.documents > 1)
-    throw ConfigError(name_for_errors, line_of(probe.second), "",
-                      "expected a single YAML document, found a second one (after '---' or '...', or a "
-                      "stray ',' at the top level)");
+    throw ConfigError(
+        name_for_errors, line_of(probe.second), "",
+        "expected a single YAML document, found a second one (after '---' or '...', or a "
+        "stray ',' at the top level)");
   auto source = std::make_shared<Source>(name_for_errors);
   const int ln = line_of(root.Mark());
   source->record("", ln > 0 ? ln : 1);

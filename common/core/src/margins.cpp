@@ -28,7 +28,10 @@ Extremum extremum(const Quad& q, double T0, double T1, double r0, double r1, dou
     if (sign * val > sign * best.value) best = {val, T, r};
   };
   // corners (points 1-4)
-  consider(T0, r0); consider(T0, r1); consider(T1, r0); consider(T1, r1);
+  consider(T0, r0);
+  consider(T0, r1);
+  consider(T1, r0);
+  consider(T1, r1);
   // edges T fixed: dq/dr = 2 crr r + cr + cTr T = 0 (points 5-6)
   if (q.crr != 0)
     for (double T : {T0, T1}) consider(T, -(q.cr + q.cTr * T) / (2.0 * q.crr));
@@ -67,7 +70,10 @@ double margin_g_low(const VehicleParams& v, double vd, double ad, double rho) no
 
 bool thrust_margins(const VehicleParams& v, const ForcePair& forces, const DepthPlan& plan,
                     double mu, MarginResult& out, std::string& why) {
-  if (!(mu > 0) || !std::isfinite(mu)) { why = "mu must be > 0"; return false; }
+  if (!(mu > 0) || !std::isfinite(mu)) {
+    why = "mu must be > 0";
+    return false;
+  }
   const Milestones& ms = plan.milestones();
   if (ms.direction < 0 || ms.te_s <= ms.t0_s) {
     why = "thrust margins are defined for a descent plan (the seed's Ch. 5 setting)";
@@ -94,7 +100,10 @@ bool thrust_margins(const VehicleParams& v, const ForcePair& forces, const Depth
     if (arc.kind == ArcKind::Accelerate) {
       const double Ta = std::tanh(arc.phase0);
       const double Tb = std::tanh(arc.rate_per_s * (arc.t_end_s - arc.t_start_s) + arc.phase0);
-      if (!have_acc) { t_acc0 = arc.t_start_s; th_acc0 = arc.phase0; }
+      if (!have_acc) {
+        t_acc0 = arc.t_start_s;
+        th_acc0 = arc.phase0;
+      }
       have_acc = true;
       T_lo = std::min(T_lo, Ta);
       T_hi = std::max(T_hi, Tb);
@@ -123,7 +132,10 @@ bool thrust_margins(const VehicleParams& v, const ForcePair& forces, const Depth
     const Extremum c = extremum(gh, 1.0, 1.0, -mu, 0.0, +1.0);
     if (c.value > hi.value) hi = c;
   }
-  if (!std::isfinite(hi.value)) { why = "the plan has no driving segment"; return false; }
+  if (!std::isfinite(hi.value)) {
+    why = "the plan has no driving segment";
+    return false;
+  }
 
   // g_l with z'_d = v_b T, z''_d = (f1/a)(1 + T^2) [Eqs. 39-40], rho in [0, mu].
   Quad gl;
@@ -141,10 +153,10 @@ bool thrust_margins(const VehicleParams& v, const ForcePair& forces, const Depth
   out.g_low = lo.value;
   out.rho_low = lo.r;
   out.t_low_s = t_brk0 + (th_brk0 - std::atan(lo.T)) / k1;
-  out.ptm_n = hi.value + common;          // Eq. 155 (covers Eq. 147 at rho = -mu)
-  out.ntm_n = lo.value - common;          // Eq. 168
-  out.u_high_n = forces.u2_n + out.ptm_n; // Eq. 183
-  out.u_low_n = forces.u1_n + out.ntm_n;  // Eq. 184
+  out.ptm_n = hi.value + common;           // Eq. 155 (covers Eq. 147 at rho = -mu)
+  out.ntm_n = lo.value - common;           // Eq. 168
+  out.u_high_n = forces.u2_n + out.ptm_n;  // Eq. 183
+  out.u_low_n = forces.u1_n + out.ntm_n;   // Eq. 184
   return true;
 }
 

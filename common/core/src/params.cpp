@@ -55,8 +55,7 @@ std::string validate(const VehicleParams& p) {
   if (auto e = validate_forces(m, p.energy_saving, "thrust.energy_saving"); !e.empty()) return e;
 
   const auto& l = p.limits;
-  if (!(finite(l.low_n) && l.low_n < 0))
-    return fmt("thrust.limits.low", "must be < 0", l.low_n);
+  if (!(finite(l.low_n) && l.low_n < 0)) return fmt("thrust.limits.low", "must be < 0", l.low_n);
   if (!(finite(l.high_n) && l.high_n > 0))
     return fmt("thrust.limits.high", "must be > 0", l.high_n);
   for (const auto* fp : {&p.time_optimal, &p.energy_saving}) {
@@ -89,8 +88,6 @@ std::string validate(const VehicleParams& p) {
 const char* to_string(Mode m) noexcept {
   return m == Mode::TimeOptimal ? "time-optimal" : "energy-saving";
 }
-const char* to_string(Continuity c) noexcept {
-  return c == Continuity::Paper ? "paper" : "smooth";
-}
+const char* to_string(Continuity c) noexcept { return c == Continuity::Paper ? "paper" : "smooth"; }
 
 }  // namespace uuv::core

@@ -37,7 +37,8 @@ DepthState DepthPlant::step_rk4(double t, const DepthState& x, double u, double 
   DepthState next{
       x.depth_m + h / 6.0 * (k1.depth_m + 2.0 * k2.depth_m + 2.0 * k3.depth_m + k4.depth_m),
       x.velocity_mps +
-          h / 6.0 * (k1.velocity_mps + 2.0 * k2.velocity_mps + 2.0 * k3.velocity_mps + k4.velocity_mps)};
+          h / 6.0 *
+              (k1.velocity_mps + 2.0 * k2.velocity_mps + 2.0 * k3.velocity_mps + k4.velocity_mps)};
   if (surface_.enabled() && next.depth_m < -surface_.hull_height_m) {
     next.depth_m = -surface_.hull_height_m;  // out of the water: outside the model
     next.velocity_mps = std::max(next.velocity_mps, 0.0);
@@ -67,7 +68,8 @@ double SurfaceParams::float_depth_m(double N) const noexcept {
 }
 
 std::string SurfaceParams::validate() const {
-  if (!(std::isfinite(hull_height_m) && hull_height_m >= 0)) return "surface.hull_height must be >= 0";
+  if (!(std::isfinite(hull_height_m) && hull_height_m >= 0))
+    return "surface.hull_height must be >= 0";
   if (hull_height_m > 0 && !(std::isfinite(weight_n) && weight_n > 0))
     return "surface.weight must be > 0";
   if (!(std::isfinite(damping_ratio) && damping_ratio >= 0)) return "surface.damping must be >= 0";

@@ -13,9 +13,9 @@ bool simulate(const VehicleParams& veh, const SimulationConfig& cfg, SimulationS
     return false;
   }
   DepthPlan plan;
-  const PlanError pe =
-      DepthPlan::compute(veh.model, veh.forces(cfg.mode), veh.trajectory,
-                         PlanStart{0.0, cfg.start_depth_m, cfg.start_velocity_mps}, cfg.target_m, plan);
+  const PlanError pe = DepthPlan::compute(veh.model, veh.forces(cfg.mode), veh.trajectory,
+                                          PlanStart{0.0, cfg.start_depth_m, cfg.start_velocity_mps},
+                                          cfg.target_m, plan);
   if (pe != PlanError::Ok) {
     error = describe(pe);
     return false;

@@ -245,8 +245,7 @@ SixDofDerivative SixDofModel::derivative(const SixDofState& s,
   d.eta_dot.head<3>() = J1(rpy) * s.nu.head<3>();  // Eq. 1
   d.eta_dot.tail<3>() = J2(rpy) * s.nu.tail<3>();  // Eq. 2
   // Eqs. 3-5: M nu' = sum(forces) - (Eq. 3 velocity terms).
-  Vector6 rhs =
-      restoring(s.eta) + hydrodynamic_terms(s.nu) + tau_prop - rigid_body_terms(s.nu);
+  Vector6 rhs = restoring(s.eta) + hydrodynamic_terms(s.nu) + tau_prop - rigid_body_terms(s.nu);
   if (s.eta(2) < 0 && surface_.enabled()) rhs(2) -= surface_damping_ * s.nu(2);  // SurfaceParams
   d.nu_dot = lu_.solve(rhs);
   return d;

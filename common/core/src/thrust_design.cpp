@@ -8,7 +8,7 @@ namespace {
 
 // Forces in the descent convention for a net-force scale f2 on the axis `sign`.
 ForcePair forces_for(const DepthModel& m, double sign, double f2, double gamma) {
-  const double f1 = -f2 / gamma;  // Eq. 120
+  const double f1 = -f2 / gamma;                  // Eq. 120
   if (sign > 0) return {f1 + m.N_n, f2 + m.N_n};  // Eqs. 121-122
   // Ascent axis: f2 = N - u1, f1 = N - u2.
   return {m.N_n - f2, m.N_n - f1};
@@ -35,10 +35,22 @@ std::string infeasible_arrival(double T, const ThrustLimits& lim, double gamma, 
 
 bool design_thrust_closed_form(const DepthModel& m, double xi, double ze, double te, double gamma,
                                ThrustDesign& out, std::string& why) {
-  if (!(ze > 0) || !std::isfinite(ze)) { why = "depth must be > 0"; return false; }
-  if (!(te > 0) || !std::isfinite(te)) { why = "time must be > 0"; return false; }
-  if (!(gamma > 0) || !std::isfinite(gamma)) { why = "gamma must be > 0"; return false; }
-  if (!(xi > 0 && xi < 1)) { why = "xi must be in (0, 1)"; return false; }
+  if (!(ze > 0) || !std::isfinite(ze)) {
+    why = "depth must be > 0";
+    return false;
+  }
+  if (!(te > 0) || !std::isfinite(te)) {
+    why = "time must be > 0";
+    return false;
+  }
+  if (!(gamma > 0) || !std::isfinite(gamma)) {
+    why = "gamma must be > 0";
+    return false;
+  }
+  if (!(xi > 0 && xi < 1)) {
+    why = "xi must be in (0, 1)";
+    return false;
+  }
   const double a = m.a_kg, b = m.b_kg_per_m;
   // Eq. 116: the Plan I threshold does not depend on the force scale.
   const double ze_star = (a / b) * std::log(std::sqrt((1.0 + gamma) / (1.0 - xi * xi)));
@@ -74,7 +86,10 @@ bool design_thrust_closed_form(const DepthModel& m, double xi, double ze, double
   ThrustDesign d;
   if (!design_thrust_closed_form(m, xi, ze, te, gamma, d, why)) return false;
   const double f2_cap = f2_capacity(m, 1.0, gamma, lim);
-  if (!(f2_cap > 0)) { why = "thrust limits leave no driving force"; return false; }
+  if (!(f2_cap > 0)) {
+    why = "thrust limits leave no driving force";
+    return false;
+  }
   if (d.f2_n > f2_cap * (1.0 + 1e-12)) {
     // Eq. 119 solved for t_e at the capacity: t_e = bracket / sqrt(b f2); the Plan I
     // threshold (Eq. 116) does not depend on the force scale, so this plan is Plan I too.
@@ -89,12 +104,19 @@ bool design_thrust_closed_form(const DepthModel& m, double xi, double ze, double
 bool design_thrust(const DepthModel& m, const TrajectoryOptions& opt, const PlanStart& start,
                    double target, double T, double gamma, const ThrustLimits& lim,
                    ThrustDesign& out, std::string& why) {
-  if (!std::isfinite(target) || !std::isfinite(start.depth_m) || !std::isfinite(start.velocity_mps)) {
+  if (!std::isfinite(target) || !std::isfinite(start.depth_m) ||
+      !std::isfinite(start.velocity_mps)) {
     why = "start and target must be finite";
     return false;
   }
-  if (!(T > 0) || !std::isfinite(T)) { why = "arrival time must be > 0 s"; return false; }
-  if (!(gamma > 0) || !std::isfinite(gamma)) { why = "gamma must be > 0"; return false; }
+  if (!(T > 0) || !std::isfinite(T)) {
+    why = "arrival time must be > 0 s";
+    return false;
+  }
+  if (!(gamma > 0) || !std::isfinite(gamma)) {
+    why = "gamma must be > 0";
+    return false;
+  }
   const double err = target - start.depth_m;
   if (std::fabs(err) < 1e-12 && std::fabs(start.velocity_mps) < 1e-12) {
     why = "already at the target";
@@ -103,16 +125,23 @@ bool design_thrust(const DepthModel& m, const TrajectoryOptions& opt, const Plan
   const double sign = err != 0 ? (err > 0 ? 1.0 : -1.0) : (start.velocity_mps > 0 ? 1.0 : -1.0);
   auto te_of = [&](double f2, double& te) {
     DepthPlan p;
-    if (DepthPlan::compute(m, forces_for(m, sign, f2, gamma), opt, start, target, p) != PlanError::Ok)
+    if (DepthPlan::compute(m, forces_for(m, sign, f2, gamma), opt, start, target, p) !=
+        PlanError::Ok)
       return false;
     te = p.end_time() - start.t_s;
     return true;
   };
   // Largest force scale the thrusters allow on this axis.
   const double f2_cap = f2_capacity(m, sign, gamma, lim);
-  if (!(f2_cap > 0)) { why = "thrust limits leave no driving force"; return false; }
+  if (!(f2_cap > 0)) {
+    why = "thrust limits leave no driving force";
+    return false;
+  }
   double te_fast = 0;
-  if (!te_of(f2_cap, te_fast)) { why = "no plan at the thruster capacity"; return false; }
+  if (!te_of(f2_cap, te_fast)) {
+    why = "no plan at the thruster capacity";
+    return false;
+  }
   if (T < te_fast) {
     why = infeasible_arrival(T, lim, gamma, te_fast);
     return false;
@@ -122,8 +151,14 @@ bool design_thrust(const DepthModel& m, const TrajectoryOptions& opt, const Plan
   double te = 0;
   for (int i = 0; i < 200 && hi - lo > 1e-15; ++i) {
     const double mid = 0.5 * (lo + hi);
-    if (!te_of(std::exp(mid), te)) { why = "planning failed during the design"; return false; }
-    if (te > T) lo = mid; else hi = mid;
+    if (!te_of(std::exp(mid), te)) {
+      why = "planning failed during the design";
+      return false;
+    }
+    if (te > T)
+      lo = mid;
+    else
+      hi = mid;
   }
   const double f2 = std::exp(0.5 * (lo + hi));
   te_of(f2, te);

@@ -82,7 +82,9 @@ class Builder {
     return a.t_end_s;
   }
   // Depth at the end of the last arc.
-  double end_depth() const { return last().evaluate(last().t_end_s, m_.a_kg / m_.b_kg_per_m).depth_m; }
+  double end_depth() const {
+    return last().evaluate(last().t_end_s, m_.a_kg / m_.b_kg_per_m).depth_m;
+  }
   const Arc& last() const { return arcs_[static_cast<std::size_t>(n_ - 1)]; }
 
  private:
@@ -100,12 +102,16 @@ double stopping_distance(const DepthModel& m, double f1_n, double v_mps) noexcep
 
 const char* describe(PlanError e) noexcept {
   switch (e) {
-    case PlanError::Ok: return "ok";
-    case PlanError::NonFiniteInput: return "start state, time or target is not a finite number";
-    case PlanError::InvalidModel: return "model parameters a and b must be > 0";
+    case PlanError::Ok:
+      return "ok";
+    case PlanError::NonFiniteInput:
+      return "start state, time or target is not a finite number";
+    case PlanError::InvalidModel:
+      return "model parameters a and b must be > 0";
     case PlanError::InvalidForces:
       return "forces must satisfy u1 < N < u2 (braking net force < 0 < driving net force)";
-    case PlanError::InvalidXi: return "xi must be in (0, 1)";
+    case PlanError::InvalidXi:
+      return "xi must be in (0, 1)";
   }
   return "unknown";
 }
@@ -212,11 +218,11 @@ PlanError DepthPlan::compute(const DepthModel& model, const ForcePair& forces,
   const AxisForces f = axis_forces(model, forces, sg);
   const double w0 = std::max(0.0, sg * v);
   const double L = std::max(0.0, sg * rem);
-  const double vm = std::sqrt(f.f2 / b);        // Eq. 29
+  const double vm = std::sqrt(f.f2 / b);  // Eq. 29
   const double vb = std::sqrt(-f.f1 / b);
-  const double k2 = std::sqrt(b * f.f2) / a;     // exponent rate of Eq. 24
-  const double k1 = std::sqrt(-b * f.f1) / a;    // rate of Eq. 39
-  const double gamma = f.f2 / (-f.f1);           // Eq. 77
+  const double k2 = std::sqrt(b * f.f2) / a;   // exponent rate of Eq. 24
+  const double k1 = std::sqrt(-b * f.f1) / a;  // rate of Eq. 39
+  const double gamma = f.f2 / (-f.f1);         // Eq. 77
   const double xi = options.xi;
 
   ms.direction = sg;
@@ -254,9 +260,9 @@ PlanError DepthPlan::compute(const DepthModel& model, const ForcePair& forces,
     ms.t1_s = t1;
     ms.v1_mps = sg * xi * vm;  // Eq. 50
     ms.z1_m = z1;
-    ms.t2_s = t2;                              // Eq. 52
-    ms.v2_mps = sg * vm;                       // Eq. 53
-    ms.z2_m = target_m - sg * ms.dz3_star_m;   // Eq. 54
+    ms.t2_s = t2;                             // Eq. 52
+    ms.v2_mps = sg * vm;                      // Eq. 53
+    ms.z2_m = target_m - sg * ms.dz3_star_m;  // Eq. 54
     z_switch = ms.z2_m;
     v_switch = vm;
     t = t2;
@@ -276,11 +282,13 @@ PlanError DepthPlan::compute(const DepthModel& model, const ForcePair& forces,
       if (crosses_xi) {
         // Segment I up to the landmark t1* (velocity xi*v_m), then the same arc continues
         // ("segment II", within the critical band) to the switch: no velocity step.
-        const double t1 = bld.add(ArcKind::Accelerate, t, (th_xi - th0) / k2, z, sg, vm, k2, th0, f.u2);
+        const double t1 =
+            bld.add(ArcKind::Accelerate, t, (th_xi - th0) / k2, z, sg, vm, k2, th0, f.u2);
         ms.t1_s = t1;
         ms.v1_mps = sg * xi * vm;
         ms.z1_m = z + sg * ms.z1_star_m;
-        t_sw = bld.add(ArcKind::Accelerate, t1, (th_s - th_xi) / k2, ms.z1_m, sg, vm, k2, th_xi, f.u2);
+        t_sw =
+            bld.add(ArcKind::Accelerate, t1, (th_s - th_xi) / k2, ms.z1_m, sg, vm, k2, th_xi, f.u2);
       } else if (th_s > th0) {
         t_sw = bld.add(ArcKind::Accelerate, t, (th_s - th0) / k2, z, sg, vm, k2, th0, f.u2);
       }
@@ -290,7 +298,8 @@ PlanError DepthPlan::compute(const DepthModel& model, const ForcePair& forces,
       const double th_s = std::max(thA, 0.5 * acosh_of(lam, 1.0 - gamma, gamma));
       v_switch = vm / std::tanh(th_s);
       y_sw = aob * (lnsinh(th_s) - lnsinh(thA));
-      if (th_s > thA) t_sw = bld.add(ArcKind::Decay, t, (th_s - thA) / k2, z, sg, vm, k2, thA, f.u2);
+      if (th_s > thA)
+        t_sw = bld.add(ArcKind::Decay, t, (th_s - thA) / k2, z, sg, vm, k2, thA, f.u2);
     } else {  // already at v_m: cruise, then brake from v_m
       const double lc = std::max(0.0, L - ms.dz3_star_m);
       v_switch = vm;

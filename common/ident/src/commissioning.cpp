@@ -57,7 +57,8 @@ CheckResult check_vehicle(const core::VehicleParams& v, double depth, double mu)
   const double d = std::min(depth, v.max_depth_m);
   for (const auto mode : {core::Mode::TimeOptimal, core::Mode::EnergySaving}) {
     const auto& f = v.forces(mode);
-    const std::string name = std::string("thrust.") + (mode == core::Mode::TimeOptimal ? "time_optimal" : "energy_saving");
+    const std::string name = std::string("thrust.") +
+                             (mode == core::Mode::TimeOptimal ? "time_optimal" : "energy_saving");
     core::DepthPlan plan;
     if (core::DepthPlan::compute(v.model, f, v.trajectory, {}, d, plan) != core::PlanError::Ok) {
       c.warnings.push_back(name + ": cannot plan the " + num(d) + " m design descent");
@@ -74,12 +75,14 @@ CheckResult check_vehicle(const core::VehicleParams& v, double depth, double mu)
       c.u_low_needed_n = m.u_low_n;
     }
     if (m.u_high_n > v.limits.high_n)
-      c.warnings.push_back(name + ": u2 + pTM = " + num(m.u_high_n) + " N exceeds thrust.limits.high = " +
-                           num(v.limits.high_n) + " N (Ch. 5.2 margins, mu = " + num(mu) +
+      c.warnings.push_back(name + ": u2 + pTM = " + num(m.u_high_n) +
+                           " N exceeds thrust.limits.high = " + num(v.limits.high_n) +
+                           " N (Ch. 5.2 margins, mu = " + num(mu) +
                            "): lower u2 or the bounds, or the tracking guarantee is lost");
     if (m.u_low_n < v.limits.low_n)
-      c.warnings.push_back(name + ": u1 + nTM = " + num(m.u_low_n) + " N is below thrust.limits.low = " +
-                           num(v.limits.low_n) + " N (Ch. 5.2 margins, mu = " + num(mu) +
+      c.warnings.push_back(name + ": u1 + nTM = " + num(m.u_low_n) +
+                           " N is below thrust.limits.low = " + num(v.limits.low_n) +
+                           " N (Ch. 5.2 margins, mu = " + num(mu) +
                            "): raise u1 or the bounds, or the tracking guarantee is lost");
   }
   return c;

@@ -1,12 +1,12 @@
 #include "uuv/ident/estimator.hpp"
 
-#include "uuv/ident/synthetic.hpp"
-
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+
+#include "uuv/ident/synthetic.hpp"
 
 namespace uuv::ident {
 namespace {
@@ -23,9 +23,9 @@ std::string fmt(const char* f, double x) {
 // The record prepared for simulation: samples, and per sample interval the force pieces.
 struct Prepared {
   std::vector<double> t, z, v;
-  std::vector<double> piece_dt, piece_u;   // flat list of constant-force pieces
-  std::vector<std::size_t> piece_begin;    // pieces of interval k: [piece_begin[k], piece_begin[k+1])
-  std::vector<double> u_at;                // force at each sample (for the trace)
+  std::vector<double> piece_dt, piece_u;  // flat list of constant-force pieces
+  std::vector<std::size_t> piece_begin;  // pieces of interval k: [piece_begin[k], piece_begin[k+1])
+  std::vector<double> u_at;              // force at each sample (for the trace)
   struct Window {
     std::size_t first, last;  // sample indices, inclusive
   };
@@ -129,8 +129,8 @@ void simulate(const Prepared& p, const Prepared::Window& w, const Params& th, do
 
 // Everything one evaluation of the model gives.
 struct Eval {
-  Eigen::VectorXd r;   // z_sim - z_meas per sample (window order)
-  Eigen::MatrixXd J;   // n x 5: d z_sim / d(a, b, N, z0_w, v0_w) (the window's own states)
+  Eigen::VectorXd r;     // z_sim - z_meas per sample (window order)
+  Eigen::MatrixXd J;     // n x 5: d z_sim / d(a, b, N, z0_w, v0_w) (the window's own states)
   std::vector<int> win;  // window of each row
   double cost = 0;
 };
@@ -249,10 +249,12 @@ std::string check_record(const DiveRecord& r) {
 }
 
 namespace {
-Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess, const EstimatorOptions& o);
+Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess,
+                       const EstimatorOptions& o);
 }
 
-Estimate estimate(const DiveRecord& record, const core::DepthModel& guess, const EstimatorOptions& o) {
+Estimate estimate(const DiveRecord& record, const core::DepthModel& guess,
+                  const EstimatorOptions& o) {
   Estimate e = estimate_once(record, guess, o);
   if (!e.ok || !o.path) return e;
   // One noise-free parametric-bootstrap step through the measurement path.
@@ -285,11 +287,13 @@ Estimate estimate(const DiveRecord& record, const core::DepthModel& guess, const
   ob.path.reset();
   const Estimate b = estimate_once(to_record(d), e.model, ob);
   if (!b.ok) {
-    e.warnings.push_back("the measurement-path bias could not be estimated (" + b.reason + "); not corrected");
+    e.warnings.push_back("the measurement-path bias could not be estimated (" + b.reason +
+                         "); not corrected");
     return e;
   }
-  e.path_bias = core::DepthModel{b.model.a_kg - e.model.a_kg, b.model.b_kg_per_m - e.model.b_kg_per_m,
-                                 b.model.N_n - e.model.N_n};
+  e.path_bias =
+      core::DepthModel{b.model.a_kg - e.model.a_kg, b.model.b_kg_per_m - e.model.b_kg_per_m,
+                       b.model.N_n - e.model.N_n};
   auto shift = [](Interval& i, double bias, double center) {
     const double h = std::hypot(i.half(), 0.5 * bias);
     i = {center - bias - h, center - bias + h};
@@ -304,7 +308,8 @@ Estimate estimate(const DiveRecord& record, const core::DepthModel& guess, const
 }
 
 namespace {
-Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess, const EstimatorOptions& o) {
+Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess,
+                       const EstimatorOptions& o) {
   Estimate est;
   est.model = guess;
   if (auto e = check_record(record); !e.empty()) {
@@ -382,10 +387,10 @@ Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess, 
   }
   std::vector<std::string> missing;
   if (ex.max_speed_mps < o.min_speed_mps || ex.speed_fraction < o.min_speed_fraction)
-    missing.push_back(fmt("no velocity above %.2f m/s", o.min_speed_mps) +
-                      fmt(" (max |z'| %.3f m/s", ex.max_speed_mps) +
-                      fmt(", %.1f %% of the samples above): b not identifiable",
-                          100.0 * ex.speed_fraction));
+    missing.push_back(
+        fmt("no velocity above %.2f m/s", o.min_speed_mps) +
+        fmt(" (max |z'| %.3f m/s", ex.max_speed_mps) +
+        fmt(", %.1f %% of the samples above): b not identifiable", 100.0 * ex.speed_fraction));
   if (ex.max_accel_mps2 < o.min_accel_mps2 || ex.force_std_n < 0.5)
     missing.push_back(fmt("no acceleration above %.2f m/s^2", o.min_accel_mps2) +
                       fmt(" (force std %.2f N): a not identifiable", ex.force_std_n));
@@ -396,9 +401,10 @@ Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess, 
   normal(ev, W, H, g);
   conditioning(theta_information(H), x.head<3>(), ex);
   if (ex.condition_number > o.max_condition)
-    missing.push_back(fmt("the (a, b, N) information is ill-conditioned (condition number %.3g", ex.condition_number) +
-                      fmt(" > %.3g); weakest: ", o.max_condition) + ex.weakest + " — the record lacks " +
-                      what_is_missing(ex.weakest));
+    missing.push_back(fmt("the (a, b, N) information is ill-conditioned (condition number %.3g",
+                          ex.condition_number) +
+                      fmt(" > %.3g); weakest: ", o.max_condition) + ex.weakest +
+                      " — the record lacks " + what_is_missing(ex.weakest));
   if (!missing.empty()) {
     est.reason = "the record does not excite the model: ";
     for (std::size_t i = 0; i < missing.size(); ++i) est.reason += (i ? "; " : "") + missing[i];
@@ -421,7 +427,8 @@ Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess, 
     }
     Eval en = evaluate(p, xn, true);
     if (en.cost < ev.cost) {
-      const double rel = (dx.head<3>().array() / x.head<3>().array().abs().max(1.0)).abs().maxCoeff();
+      const double rel =
+          (dx.head<3>().array() / x.head<3>().array().abs().max(1.0)).abs().maxCoeff();
       const double dc = (ev.cost - en.cost) / std::max(ev.cost, 1e-300);
       x = xn;
       ev = std::move(en);
@@ -462,7 +469,8 @@ Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess, 
   std::size_t lag_e = 1;
   for (std::size_t l = 1; l < n / 2; ++l) {
     double s = 0;
-    for (std::size_t k = 0; k + l < n; ++k) s += ev.r(static_cast<Eigen::Index>(k)) * ev.r(static_cast<Eigen::Index>(k + l));
+    for (std::size_t k = 0; k + l < n; ++k)
+      s += ev.r(static_cast<Eigen::Index>(k)) * ev.r(static_cast<Eigen::Index>(k + l));
     if (s / r0 < std::exp(-1.0)) {
       lag_e = l;
       break;
@@ -555,10 +563,10 @@ Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess, 
   }
 
   // Missed force seen locally: a quadratic fitted to the residual over ~1 s pieces of each
-  // window (80th percentile of |d| over the pieces); an extra force d adds d t^2 / (2a) to the depth, so d = 2 a c2. A smoothed local
-  // fit of the residual for the bound D only (the estimate never differentiates the depth);
-  // it sees zero-mean disturbances (waves, the seed's d = D sin 2t) the per-window constant
-  // force averages out.
+  // window (80th percentile of |d| over the pieces); an extra force d adds d t^2 / (2a) to the
+  // depth, so d = 2 a c2. A smoothed local fit of the residual for the bound D only (the estimate
+  // never differentiates the depth); it sees zero-mean disturbances (waves, the seed's d = D sin
+  // 2t) the per-window constant force averages out.
   {
     const auto& tr = est.trace;
     std::vector<double> dl;
@@ -566,7 +574,8 @@ Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess, 
     const std::size_t m = tr.t_s.size();
     while (k < m) {
       std::size_t e2 = k;
-      while (e2 + 1 < m && tr.window[e2 + 1] == tr.window[k] && tr.t_s[e2 + 1] - tr.t_s[k] <= 1.0) ++e2;
+      while (e2 + 1 < m && tr.window[e2 + 1] == tr.window[k] && tr.t_s[e2 + 1] - tr.t_s[k] <= 1.0)
+        ++e2;
       if (e2 - k + 1 >= 20 && tr.t_s[e2] - tr.t_s[k] >= 0.8) {
         Eigen::Matrix3d AtA = Eigen::Matrix3d::Zero();
         Eigen::Vector3d Atb = Eigen::Vector3d::Zero();
@@ -596,14 +605,18 @@ Estimate estimate_once(const DiveRecord& record, const core::DepthModel& guess, 
     return est;
   }
   if (ex.condition_number > o.max_condition) {
-    est.reason = fmt("the (a, b, N) information at the estimate is ill-conditioned (condition number %.3g); weakest: ",
-                     ex.condition_number) + ex.weakest + " — the record lacks " + what_is_missing(ex.weakest);
+    est.reason = fmt("the (a, b, N) information at the estimate is ill-conditioned (condition "
+                     "number %.3g); weakest: ",
+                     ex.condition_number) +
+                 ex.weakest + " — the record lacks " + what_is_missing(ex.weakest);
     return est;
   }
-  if (est.a_ci.half() > o.max_rel_halfwidth * x(0) || est.b_ci.half() > o.max_rel_halfwidth * x(1)) {
-    est.reason = fmt("the 95 %% intervals are too wide to back the numbers: a +- %.3g kg", est.a_ci.half()) +
-                 fmt(", b +- %.3g kg/m", est.b_ci.half()) +
-                 fmt(" (limit %.0f %% of the value)", 100 * o.max_rel_halfwidth);
+  if (est.a_ci.half() > o.max_rel_halfwidth * x(0) ||
+      est.b_ci.half() > o.max_rel_halfwidth * x(1)) {
+    est.reason =
+        fmt("the 95 %% intervals are too wide to back the numbers: a +- %.3g kg", est.a_ci.half()) +
+        fmt(", b +- %.3g kg/m", est.b_ci.half()) +
+        fmt(" (limit %.0f %% of the value)", 100 * o.max_rel_halfwidth);
     return est;
   }
   est.ok = true;

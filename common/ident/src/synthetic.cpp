@@ -18,14 +18,16 @@ class World {
     x_.depth_m = o.start_depth_m;
     x_.velocity_mps = o.start_velocity_mps;
     if (o.sensor) {
-      path_ = std::make_unique<SensedDepthPath>(*o.sensor, o.filter ? *o.filter : filter_params_for(*o.sensor));
+      path_ = std::make_unique<SensedDepthPath>(
+          *o.sensor, o.filter ? *o.filter : filter_params_for(*o.sensor));
       path_->on_truth(0.0, x_.depth_m);
     }
   }
   double dt() const { return dt_; }
   const core::DepthState& truth() const { return x_; }
   DepthEstimate state(double t, double u) {
-    if (!path_) return DepthEstimate{x_.depth_m, x_.velocity_mps, plant_.acceleration(t, x_, u), true};
+    if (!path_)
+      return DepthEstimate{x_.depth_m, x_.velocity_mps, plant_.acceleration(t, x_, u), true};
     return path_->state_at(t);
   }
   double clip(double u) const { return plant_.clip(u); }
@@ -88,15 +90,16 @@ Dive fly_mission(const core::VehicleParams& v, const Truth& truth, const std::ve
         const double gamma = (v.time_optimal.u2_n - N) / (N - v.time_optimal.u1_n);
         core::ThrustDesign td;
         std::string why;
-        if (!core::design_thrust(v.model, v.trajectory, start, L.depth_m, L.arrival_time_s, gamma, v.limits, td,
-                                 why)) {
+        if (!core::design_thrust(v.model, v.trajectory, start, L.depth_m, L.arrival_time_s, gamma,
+                                 v.limits, td, why)) {
           d.ok = false;
           d.error = "leg " + std::to_string(leg) + ": " + why;
           return d;
         }
         forces = td.forces;
       }
-      const auto pe = core::DepthPlan::compute(v.model, forces, v.trajectory, start, L.depth_m, plan);
+      const auto pe =
+          core::DepthPlan::compute(v.model, forces, v.trajectory, start, L.depth_m, plan);
       if (pe != core::PlanError::Ok) {
         d.ok = false;
         d.error = "leg " + std::to_string(leg) + ": " + core::describe(pe);
@@ -115,8 +118,10 @@ Dive fly_mission(const core::VehicleParams& v, const Truth& truth, const std::ve
     if (tp >= plan.end_time()) {
       const bool in = std::fabs(e.depth_m - L.depth_m) <= L.tolerance_m &&
                       (within_since >= 0 || std::fabs(e.velocity_mps) <= L.settle_velocity_mps);
-      if (!in) within_since = -1;
-      else if (within_since < 0) within_since = t;
+      if (!in)
+        within_since = -1;
+      else if (within_since < 0)
+        within_since = t;
       if (within_since >= 0 && t - within_since >= L.hold_s - 1e-9) {
         ++leg;
         ++d.legs_done;

@@ -48,10 +48,11 @@ class Decoder {
       case K::Sequence: {
         const std::uint32_t count = static_cast<std::uint32_t>(uint(4, path));
         if (t.bound && count > t.bound)
-          throw DecodeError(path + ": sequence length " + std::to_string(count) + " exceeds bound " +
-                            std::to_string(t.bound));
+          throw DecodeError(path + ": sequence length " + std::to_string(count) +
+                            " exceeds bound " + std::to_string(t.bound));
         if (count > n_ - pos_)  // every element takes >= 1 byte
-          throw DecodeError(path + ": sequence length " + std::to_string(count) + " exceeds payload");
+          throw DecodeError(path + ": sequence length " + std::to_string(count) +
+                            " exceeds payload");
         for (std::uint32_t i = 0; i < count; ++i)
           decode_type(*t.element, path + "[" + std::to_string(i) + "]", depth + 1);
         return;
@@ -83,7 +84,8 @@ class Decoder {
 
   std::uint64_t uint(std::size_t size, const std::string& path) {
     align(size);
-    if (size > n_ - pos_) throw DecodeError(path + ": out of data at body offset " + std::to_string(pos_));
+    if (size > n_ - pos_)
+      throw DecodeError(path + ": out of data at body offset " + std::to_string(pos_));
     std::uint64_t v = 0;
     for (std::size_t i = 0; i < size; ++i) {
       const std::uint64_t b = p_[pos_ + i];
@@ -108,16 +110,25 @@ class Decoder {
         if (v > 1) throw DecodeError(path + ": invalid boolean " + std::to_string(v));
         return Value{v == 1};
       }
-      case P::Char: return Value{std::string(1, static_cast<char>(uint(1, path)))};
+      case P::Char:
+        return Value{std::string(1, static_cast<char>(uint(1, path)))};
       case P::Octet:
-      case P::UInt8: return Value{uint(1, path)};
-      case P::Int8: return Value{sext(uint(1, path), 1)};
-      case P::UInt16: return Value{uint(2, path)};
-      case P::Int16: return Value{sext(uint(2, path), 2)};
-      case P::UInt32: return Value{uint(4, path)};
-      case P::Int32: return Value{sext(uint(4, path), 4)};
-      case P::UInt64: return Value{uint(8, path)};
-      case P::Int64: return Value{sext(uint(8, path), 8)};
+      case P::UInt8:
+        return Value{uint(1, path)};
+      case P::Int8:
+        return Value{sext(uint(1, path), 1)};
+      case P::UInt16:
+        return Value{uint(2, path)};
+      case P::Int16:
+        return Value{sext(uint(2, path), 2)};
+      case P::UInt32:
+        return Value{uint(4, path)};
+      case P::Int32:
+        return Value{sext(uint(4, path), 4)};
+      case P::UInt64:
+        return Value{uint(8, path)};
+      case P::Int64:
+        return Value{sext(uint(8, path), 8)};
       case P::Float: {
         const auto bits = static_cast<std::uint32_t>(uint(4, path));
         float f;

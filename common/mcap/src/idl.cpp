@@ -37,7 +37,8 @@ struct Token {
 };
 
 struct SyntaxError : std::runtime_error {
-  SyntaxError(int line, const std::string& m) : std::runtime_error("line " + std::to_string(line) + ": " + m) {}
+  SyntaxError(int line, const std::string& m)
+      : std::runtime_error("line " + std::to_string(line) + ": " + m) {}
 };
 
 std::vector<Token> lex(const std::string& s) {
@@ -170,7 +171,8 @@ class Parser {
     }
   }
   std::uint32_t positive_u32() {
-    if (peek().kind == Token::Ident) err("named constants are not supported ('" + peek().text + "')");
+    if (peek().kind == Token::Ident)
+      err("named constants are not supported ('" + peek().text + "')");
     const std::uint64_t v = number();
     if (v == 0 || v > 0xFFFFFFFFULL) err("bound/dimension out of range");
     return static_cast<std::uint32_t>(v);
@@ -187,8 +189,10 @@ class Parser {
         while (depth > 0) {
           if (peek().kind == Token::End) err("unterminated annotation arguments");
           const Token& tk = next();
-          if (tk.kind == Token::Punct && tk.text == "(") ++depth;
-          else if (tk.kind == Token::Punct && tk.text == ")") --depth;
+          if (tk.kind == Token::Punct && tk.text == "(")
+            ++depth;
+          else if (tk.kind == Token::Punct && tk.text == ")")
+            --depth;
           if (depth > 0) arg += tk.text;
         }
       }
@@ -253,9 +257,9 @@ class Parser {
       return prim(Primitive::Int32);
     }
     static const std::map<std::string, Primitive> kBasic = {
-        {"boolean", Primitive::Bool},  {"octet", Primitive::Octet},  {"char", Primitive::Char},
-        {"int8", Primitive::Int8},     {"uint8", Primitive::UInt8},  {"int16", Primitive::Int16},
-        {"uint16", Primitive::UInt16}, {"int32", Primitive::Int32},  {"uint32", Primitive::UInt32},
+        {"boolean", Primitive::Bool},  {"octet", Primitive::Octet},   {"char", Primitive::Char},
+        {"int8", Primitive::Int8},     {"uint8", Primitive::UInt8},   {"int16", Primitive::Int16},
+        {"uint16", Primitive::UInt16}, {"int32", Primitive::Int32},   {"uint32", Primitive::UInt32},
         {"int64", Primitive::Int64},   {"uint64", Primitive::UInt64}, {"float", Primitive::Float},
         {"double", Primitive::Double}, {"short", Primitive::Int16}};
     if (peek().kind == Token::Ident) {
@@ -264,8 +268,8 @@ class Parser {
         next();
         return prim(it->second);
       }
-      static const std::set<std::string> kUnsupported = {"wchar", "wstring", "fixed", "any",
-                                                         "map", "union", "bitset", "bitmask"};
+      static const std::set<std::string> kUnsupported = {"wchar", "wstring", "fixed",  "any",
+                                                         "map",   "union",   "bitset", "bitmask"};
       if (kUnsupported.count(peek().text)) err("unsupported IDL type '" + peek().text + "'");
     }
     if (accept("string")) {

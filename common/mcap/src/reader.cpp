@@ -18,8 +18,7 @@ using detail::ParseError;
 
 namespace detail {
 bool decompress(const std::string& compression, const std::uint8_t* data, std::size_t size,
-                std::uint64_t uncompressed_size, std::vector<std::uint8_t>& out,
-                std::string& err) {
+                std::uint64_t uncompressed_size, std::vector<std::uint8_t>& out, std::string& err) {
   if (compression.empty()) {
     if (size != uncompressed_size) {
       err = "uncompressed chunk: records length " + std::to_string(size) +
@@ -85,7 +84,8 @@ struct Reader::Impl {
 
   // Reads [off, off+len) — throws ParseError if outside the file or on I/O error.
   std::vector<std::uint8_t> read(std::uint64_t off, std::uint64_t len) const {
-    if (off > size || len > size - off) throw ParseError("read beyond end of file at " + hex_off(off));
+    if (off > size || len > size - off)
+      throw ParseError("read beyond end of file at " + hex_off(off));
     std::vector<std::uint8_t> b(static_cast<std::size_t>(len));
     if (len == 0) return b;
     if (fseeko(f, static_cast<off_t>(off), SEEK_SET) != 0) throw ParseError("seek failed");
@@ -247,7 +247,8 @@ bool Reader::open(const std::string& path, const ReaderOptions& options) {
   if (end < 0) return fail("cannot determine file size");
   impl_->size = file_size_ = static_cast<std::uint64_t>(end);
 
-  if (file_size_ < 8) return fail("not an MCAP file: too short (" + std::to_string(file_size_) + " bytes)");
+  if (file_size_ < 8)
+    return fail("not an MCAP file: too short (" + std::to_string(file_size_) + " bytes)");
   const auto magic = impl_->read(0, 8);
   if (std::memcmp(magic.data(), kMagic, 8) != 0) return fail("not an MCAP file: bad magic");
 
@@ -289,8 +290,8 @@ bool Reader::verify_data_section() {
   }
   if (crc != *data_crc_) {
     std::ostringstream o;
-    o << "data section CRC mismatch (Data End says 0x" << std::hex << *data_crc_
-      << ", computed 0x" << crc << ")";
+    o << "data section CRC mismatch (Data End says 0x" << std::hex << *data_crc_ << ", computed 0x"
+      << crc << ")";
     if (options_.strict) return fail(o.str());
     warn(o.str());
     return true;
@@ -348,7 +349,8 @@ bool Reader::open_summary() {
     {
       const auto pre = impl_->read(8, 9);
       Cursor hc(pre.data(), pre.size());
-      if (hc.u8() != static_cast<std::uint8_t>(Opcode::Header)) throw ParseError("first record is not a Header");
+      if (hc.u8() != static_cast<std::uint8_t>(Opcode::Header))
+        throw ParseError("first record is not a Header");
       const auto hlen = hc.u64();
       if (hlen > summary_start) throw ParseError("header length out of range");
       const auto hb = impl_->read(17, hlen);
@@ -631,7 +633,8 @@ bool Reader::scan() {
             ci.end_time = std::max(ci.end_time, t);
           }
           if (loose >= 0 && opc != Opcode::Message)
-            chunks_[static_cast<std::size_t>(loose)].length = rec_end - chunks_[static_cast<std::size_t>(loose)].offset;
+            chunks_[static_cast<std::size_t>(loose)].length =
+                rec_end - chunks_[static_cast<std::size_t>(loose)].offset;
           break;
         }
         case Opcode::Chunk: {
@@ -666,8 +669,8 @@ bool Reader::scan() {
           break;  // Message Index, attachments, metadata, unknown: skipped
       }
     } catch (const ParseError& e) {
-      const std::string msg = "corrupt record (opcode " + std::to_string(op) + ") at " +
-                              hex_off(pos) + ": " + e.what();
+      const std::string msg =
+          "corrupt record (opcode " + std::to_string(op) + ") at " + hex_off(pos) + ": " + e.what();
       if (options_.strict) return fail(msg);
       warn(msg + " — skipped");
       loose = -1;

@@ -4,8 +4,7 @@
 
 namespace uuv::mcap {
 
-RecoverResult recover(const std::string& in, const std::string& out,
-                      const WriterOptions& options) {
+RecoverResult recover(const std::string& in, const std::string& out, const WriterOptions& options) {
   RecoverResult res;
   Reader reader;
   ReaderOptions ro;

@@ -1,11 +1,11 @@
 #include "uuv/mcap/writer.hpp"
 
+#include <unistd.h>
 #include <zstd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <unistd.h>
 
 #include "bytes.hpp"
 
@@ -27,8 +27,7 @@ Writer::~Writer() {
   }
 }
 
-void Writer::open(const std::string& path, const std::string& profile,
-                  const std::string& library) {
+void Writer::open(const std::string& path, const std::string& profile, const std::string& library) {
   if (file_) throw Error("mcap writer: already open");
   file_ = std::fopen(path.c_str(), "wb");
   if (!file_) throw Error("mcap writer: cannot create " + path + ": " + std::strerror(errno));
@@ -157,7 +156,9 @@ void Writer::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64
   if (chunk_.records.size() >= options_.chunk_size) flush_chunk();
 }
 
-std::uint64_t Writer::messages_in_closed_chunks() const { return message_count_ - chunk_.message_count; }
+std::uint64_t Writer::messages_in_closed_chunks() const {
+  return message_count_ - chunk_.message_count;
+}
 
 void Writer::flush_chunk() {
   if (!file_ || chunk_.message_count == 0) return;
@@ -170,9 +171,8 @@ void Writer::flush_chunk() {
   if (options_.compression == Compression::Zstd) {
     compression = "zstd";
     compressed.resize(ZSTD_compressBound(chunk_.records.size()));
-    const std::size_t n = ZSTD_compress(compressed.data(), compressed.size(),
-                                        chunk_.records.data(), chunk_.records.size(),
-                                        options_.zstd_level);
+    const std::size_t n = ZSTD_compress(compressed.data(), compressed.size(), chunk_.records.data(),
+                                        chunk_.records.size(), options_.zstd_level);
     if (ZSTD_isError(n)) throw Error(std::string("mcap writer: zstd: ") + ZSTD_getErrorName(n));
     compressed.resize(n);
     payload = &compressed;
@@ -248,7 +248,8 @@ void Writer::close() {
   };
 
   std::vector<std::vector<std::uint8_t>> recs;
-  for (const auto& [id, s] : schemas_) recs.push_back(record(Opcode::Schema, detail::schema_content(s)));
+  for (const auto& [id, s] : schemas_)
+    recs.push_back(record(Opcode::Schema, detail::schema_content(s)));
   emit_group(Opcode::Schema, recs);
   recs.clear();
   for (const auto& [id, ch] : channels_)
@@ -318,7 +319,8 @@ void Writer::close() {
   sync();
   std::FILE* fp = file_;
   file_ = nullptr;
-  if (std::fclose(fp) != 0) throw Error("mcap writer: close failed for " + path_ + ": " + std::strerror(errno));
+  if (std::fclose(fp) != 0)
+    throw Error("mcap writer: close failed for " + path_ + ": " + std::strerror(errno));
 }
 
 void Writer::write_raw(const std::vector<std::uint8_t>& bytes, bool data_section) {
@@ -332,7 +334,8 @@ void Writer::write_raw(const std::vector<std::uint8_t>& bytes, bool data_section
 void Writer::sync() {
   // Every failure names its errno: a full disk fails in fflush as often as in fwrite (the
   // recorder's report must say "No space left on device" either way).
-  if (std::fflush(file_) != 0) throw Error("mcap writer: flush failed for " + path_ + ": " + std::strerror(errno));
+  if (std::fflush(file_) != 0)
+    throw Error("mcap writer: flush failed for " + path_ + ": " + std::strerror(errno));
   if (options_.fsync && ::fsync(::fileno(file_)) != 0)
     throw Error("mcap writer: fsync failed for " + path_ + ": " + std::strerror(errno));
 }

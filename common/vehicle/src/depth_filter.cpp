@@ -84,7 +84,8 @@ void DepthFilter::model_jacobian(double z, double v, double& gz, double& gv) con
   gz = 0.0;
   gv = -2.0 * m.b_kg_per_m * std::fabs(v) / m.a_kg;
   if (m.surface.enabled() && z < 0) {  // s = f(z) (W + N) - c v, f = min(1, -z / h)
-    if (-z < m.surface.hull_height_m) gz = -(m.surface.weight_n + m.N_n) / (m.surface.hull_height_m * m.a_kg);
+    if (-z < m.surface.hull_height_m)
+      gz = -(m.surface.weight_n + m.N_n) / (m.surface.hull_height_m * m.a_kg);
     gv -= m.surface.damping_kg_per_s(m.a_kg, m.N_n) / m.a_kg;
   }
 }

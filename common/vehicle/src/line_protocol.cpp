@@ -58,13 +58,20 @@ bool parse_double(std::string_view s, double& v) {
 
 const char* to_string(Status s) {
   switch (s) {
-    case Status::kOk: return "ok";
-    case Status::kNoStart: return "no '$' start";
-    case Status::kNoChecksum: return "no '*HH' checksum";
-    case Status::kBadChecksum: return "checksum mismatch";
-    case Status::kTooLong: return "sentence too long";
-    case Status::kWrongType: return "unexpected sentence type";
-    case Status::kBadField: return "bad field";
+    case Status::kOk:
+      return "ok";
+    case Status::kNoStart:
+      return "no '$' start";
+    case Status::kNoChecksum:
+      return "no '*HH' checksum";
+    case Status::kBadChecksum:
+      return "checksum mismatch";
+    case Status::kTooLong:
+      return "sentence too long";
+    case Status::kWrongType:
+      return "unexpected sentence type";
+    case Status::kBadField:
+      return "bad field";
   }
   return "?";
 }

@@ -72,7 +72,8 @@ std::string parse_sensor_spec(const std::string& spec, DepthSensorModel& out) {
     if (item == "bar30") continue;
     const std::size_t eq = item.find('=');
     if (item.empty() || eq == std::string::npos)
-      return "--sensor: '" + item + "' is neither bar30 nor key=value (keys: noise, quantisation, "
+      return "--sensor: '" + item +
+             "' is neither bar30 nor key=value (keys: noise, quantisation, "
              "rate, latency, seed)";
     const std::string key = trim(item.substr(0, eq)), value = trim(item.substr(eq + 1));
     double* target = key == "noise"          ? &m.noise_sigma_m

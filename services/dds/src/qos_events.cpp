@@ -1,7 +1,5 @@
 #include "uuv/dds/qos_events.hpp"
 
-#include "uuv/dds/signals.hpp"
-
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -9,6 +7,8 @@
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
 #include <thread>
 #include <utility>
+
+#include "uuv/dds/signals.hpp"
 
 namespace uuv::dds {
 

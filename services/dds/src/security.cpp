@@ -36,10 +36,13 @@ void require_readable(const std::string& path, const char* what) {
 X509Ptr read_certificate(const std::string& path, const char* what) {
   require_readable(path, what);
   std::FILE* f = std::fopen(path.c_str(), "r");
-  if (f == nullptr) throw SecurityError("DDS-Security: cannot open " + std::string(what) + " " + path);
+  if (f == nullptr)
+    throw SecurityError("DDS-Security: cannot open " + std::string(what) + " " + path);
   X509Ptr cert(PEM_read_X509(f, nullptr, nullptr, nullptr));
   std::fclose(f);
-  if (!cert) throw SecurityError("DDS-Security: " + std::string(what) + " " + path + " is not a PEM certificate");
+  if (!cert)
+    throw SecurityError("DDS-Security: " + std::string(what) + " " + path +
+                        " is not a PEM certificate");
   return cert;
 }
 
@@ -57,12 +60,13 @@ void check_validity(const X509* cert, const std::string& path, const char* what,
   const ASN1_TIME* nb = X509_get0_notBefore(cert);
   const ASN1_TIME* na = X509_get0_notAfter(cert);
   if (X509_cmp_time(nb, when) > 0) {
-    throw SecurityError("DDS-Security: " + std::string(what) + " " + path + " is not valid yet (valid from " +
-                        asn1_text(nb) + "; check the system clock)");
+    throw SecurityError("DDS-Security: " + std::string(what) + " " + path +
+                        " is not valid yet (valid from " + asn1_text(nb) +
+                        "; check the system clock)");
   }
   if (X509_cmp_time(na, when) < 0) {
-    throw SecurityError("DDS-Security: " + std::string(what) + " " + path + " expired on " + asn1_text(na) +
-                        " (issue a new one: uuv_keys add KEYSTORE IDENTITY)");
+    throw SecurityError("DDS-Security: " + std::string(what) + " " + path + " expired on " +
+                        asn1_text(na) + " (issue a new one: uuv_keys add KEYSTORE IDENTITY)");
   }
 }
 
@@ -85,8 +89,9 @@ void check_identity(const SecurityFiles& files, long long now_unix_s) {
   check_validity(cert.get(), files.certificate, "identity certificate", now_unix_s);
   if (X509_cmp(id_ca.get(), perm_ca.get()) == 0 ||
       EVP_PKEY_eq(X509_get0_pubkey(id_ca.get()), X509_get0_pubkey(perm_ca.get())) == 1) {
-    throw SecurityError("DDS-Security: " + files.permissions_ca + " is the identity CA (" + files.identity_ca +
-                        "): use a separate permissions CA (CVE-2023-24010; uuv_keys init makes two)");
+    throw SecurityError(
+        "DDS-Security: " + files.permissions_ca + " is the identity CA (" + files.identity_ca +
+        "): use a separate permissions CA (CVE-2023-24010; uuv_keys init makes two)");
   }
   if (X509_verify(cert.get(), X509_get0_pubkey(id_ca.get())) != 1) {
     throw SecurityError("DDS-Security: identity certificate " + files.certificate +
@@ -97,8 +102,8 @@ void check_identity(const SecurityFiles& files, long long now_unix_s) {
   if (::stat(files.private_key.c_str(), &st) == 0 && (st.st_mode & 077) != 0) {
     char mode[8];
     std::snprintf(mode, sizeof mode, "%o", static_cast<unsigned>(st.st_mode & 0777));
-    throw SecurityError("DDS-Security: private key " + files.private_key + " is readable by others (mode " + mode +
-                        "): chmod 600 it");
+    throw SecurityError("DDS-Security: private key " + files.private_key +
+                        " is readable by others (mode " + mode + "): chmod 600 it");
   }
   require_readable(files.governance, "signed governance");
   require_readable(files.permissions, "signed permissions");

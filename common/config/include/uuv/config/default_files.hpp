@@ -27,7 +27,8 @@ std::string default_file(const std::string& relative, const std::string& option,
 
 /// When `path` is empty, sets it to default_file(relative, option, why). False (with `why`)
 /// when it stays empty. The services' one call per default:
-///   if (!config::resolve_default(ctx.vehicle_file, "vehicles/seamor.yaml", "--vehicle", why)) exit 2
+///   if (!config::resolve_default(ctx.vehicle_file, "vehicles/seamor.yaml", "--vehicle", why)) exit
+///   2
 bool resolve_default(std::string& path, const std::string& relative, const std::string& option,
                      std::string& why);
 

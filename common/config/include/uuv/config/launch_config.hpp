@@ -68,8 +68,8 @@ struct ServiceSpec {
   std::vector<std::string> args;  ///< after substitution
   bool required = true;
   long long ownership_strength = -1;  ///< -1: not given
-  bool restart = false;  ///< uuv_launch restarts it when it dies
-  int line = 0;  ///< line of the service in the launch file (1-based)
+  bool restart = false;               ///< uuv_launch restarts it when it dies
+  int line = 0;                       ///< line of the service in the launch file (1-based)
 };
 
 struct LaunchSpec {

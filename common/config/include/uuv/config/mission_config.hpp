@@ -24,8 +24,8 @@
 #include <vector>
 
 #include "uuv/config/yaml_util.hpp"
-#include "uuv/stack/stack.hpp"
 #include "uuv/core/params.hpp"
+#include "uuv/stack/stack.hpp"
 
 namespace uuv::config {
 

@@ -7,11 +7,11 @@
 namespace uuv::core {
 
 struct ControlOutput {
-  double thrust_n = 0;         ///< command after saturation to the thruster range
-  double thrust_unsat_n = 0;   ///< u = u_hat - K sat(s/phi) before saturation [Eq. 101]
-  double u_hat_n = 0;          ///< equivalent control [Eq. 100]
-  double gain_k_n = 0;         ///< K [Eq. 130]
-  double s_mps = 0;            ///< sliding variable [Eq. 94]
+  double thrust_n = 0;        ///< command after saturation to the thruster range
+  double thrust_unsat_n = 0;  ///< u = u_hat - K sat(s/phi) before saturation [Eq. 101]
+  double u_hat_n = 0;         ///< equivalent control [Eq. 100]
+  double gain_k_n = 0;        ///< K [Eq. 130]
+  double s_mps = 0;           ///< sliding variable [Eq. 94]
   bool saturated = false;
 };
 

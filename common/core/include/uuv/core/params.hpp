@@ -44,9 +44,9 @@ struct ThrustLimits {
 
 /// Sliding-mode controller parameters [Table 6.4].
 struct ControllerParams {
-  double lambda_per_s = 5.0;   ///< weight of the position error in s [Eq. 94]
-  double phi_mps = 0.1;        ///< boundary-layer thickness [Eq. 109]
-  double eta_mps2 = 0.001;     ///< reaching-condition margin [Eq. 103]
+  double lambda_per_s = 5.0;  ///< weight of the position error in s [Eq. 94]
+  double phi_mps = 0.1;       ///< boundary-layer thickness [Eq. 109]
+  double eta_mps2 = 0.001;    ///< reaching-condition margin [Eq. 103]
 };
 
 /// How Plan I joins segment I to the cruise.

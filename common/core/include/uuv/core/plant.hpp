@@ -37,8 +37,8 @@ struct PlantVariation {
 /// surface gives the same arithmetic as without the surface.
 /// hull_height_m = 0 (default-constructed): no surface, the seed's unbounded water.
 struct SurfaceParams {
-  double hull_height_m = 0;  ///< vertical extent of the buoyant hull [m]; 0: no surface
-  double weight_n = 0;       ///< dry weight W [N] (B = W + N)
+  double hull_height_m = 0;    ///< vertical extent of the buoyant hull [m]; 0: no surface
+  double weight_n = 0;         ///< dry weight W [N] (B = W + N)
   double damping_ratio = 0.5;  ///< zeta of the surface damping (z < 0 only)
   bool enabled() const noexcept { return hull_height_m > 0; }
   /// Default section of a vehicle file without `surface`: hull 0.2 m, W given by the caller.

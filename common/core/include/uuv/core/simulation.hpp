@@ -15,8 +15,8 @@ struct SimulationConfig {
   double target_m = 8.0;
   double start_depth_m = 0.0;
   double start_velocity_mps = 0.0;
-  double dt_s = 0.001;        ///< control period = RK4 step
-  double duration_s = -1.0;   ///< < 0: t_e + 3 s
+  double dt_s = 0.001;       ///< control period = RK4 step
+  double duration_s = -1.0;  ///< < 0: t_e + 3 s
   PlantVariation variation{};
 };
 
@@ -35,8 +35,8 @@ struct SimulationSummary {
   double max_abs_err_depth = 0;  ///< [m]
   double u_max = 0, u_min = 0;   ///< applied thrust extremes [N]
   double final_depth_m = 0;
-  double energy_j = 0;           ///< thruster energy from start to t_e (the manoeuvre)
-  double energy_total_j = 0;     ///< over the whole run (manoeuvre + hold)
+  double energy_j = 0;        ///< thruster energy from start to t_e (the manoeuvre)
+  double energy_total_j = 0;  ///< over the whole run (manoeuvre + hold)
   long steps = 0;
 };
 

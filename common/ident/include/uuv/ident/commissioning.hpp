@@ -33,26 +33,27 @@
 namespace uuv::ident {
 
 struct BoundsRule {
-  double ci_factor = 2.0;     ///< delta = ci_factor x 95 % half-width
-  double rel_floor = 0.05;    ///< delta_a, delta_b at least this fraction of a, b
-  double D_floor_n = 0.5;     ///< D at least this [N]
-  double force_floor = 0.02;  ///< D at least this fraction of max |applied force|
-  double window_factor = 1.5; ///< D at least this x max per-window missed force
+  double ci_factor = 2.0;      ///< delta = ci_factor x 95 % half-width
+  double rel_floor = 0.05;     ///< delta_a, delta_b at least this fraction of a, b
+  double D_floor_n = 0.5;      ///< D at least this [N]
+  double force_floor = 0.02;   ///< D at least this fraction of max |applied force|
+  double window_factor = 1.5;  ///< D at least this x max per-window missed force
 };
 
 /// delta_a, delta_b, delta_N and D from an accepted estimate.
 core::UncertaintyBounds derive_bounds(const Estimate& e, const BoundsRule& rule = {});
 
 struct CheckResult {
-  bool flyable = true;               ///< false: the vehicle file would be invalid / unplannable
-  std::vector<std::string> errors;   ///< make the file unusable (refuse to write it)
-  std::vector<std::string> warnings; ///< the file is valid, but something needs a redesign
+  bool flyable = true;                ///< false: the vehicle file would be invalid / unplannable
+  std::vector<std::string> errors;    ///< make the file unusable (refuse to write it)
+  std::vector<std::string> warnings;  ///< the file is valid, but something needs a redesign
   // the design-descent margins of the time-optimal pair (for the report)
   double u_high_needed_n = 0, u_low_needed_n = 0;
 };
 
 /// Checks `v` (the guess's thrust pairs and limits with the identified model and bounds).
 /// `design_depth_m`: the descent the margins are computed for (the seed's 8 m).
-CheckResult check_vehicle(const core::VehicleParams& v, double design_depth_m = 8.0, double mu = 2.0);
+CheckResult check_vehicle(const core::VehicleParams& v, double design_depth_m = 8.0,
+                          double mu = 2.0);
 
 }  // namespace uuv::ident

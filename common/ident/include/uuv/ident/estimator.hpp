@@ -64,17 +64,17 @@ struct DiveRecord {
 };
 
 struct EstimatorOptions {
-  double window_s = 6.0;          ///< length of one shooting window [s]
-  double min_window_s = 1.0;      ///< shorter tails are merged / dropped [s]
-  double max_gap_s = 0.25;        ///< a gap in the depth samples longer than this splits windows
-  double input_delay_s = 0.0;     ///< known lag of the depth path (force applied at t acts on
-                                  ///< the depth recorded at t + delay) [s]
+  double window_s = 6.0;       ///< length of one shooting window [s]
+  double min_window_s = 1.0;   ///< shorter tails are merged / dropped [s]
+  double max_gap_s = 0.25;     ///< a gap in the depth samples longer than this splits windows
+  double input_delay_s = 0.0;  ///< known lag of the depth path (force applied at t acts on
+                               ///< the depth recorded at t + delay) [s]
   int max_iterations = 40;
-  double min_speed_mps = 0.2;     ///< b needs |z'| above this somewhere
+  double min_speed_mps = 0.2;        ///< b needs |z'| above this somewhere
   double min_speed_fraction = 0.05;  ///< ... for at least this fraction of the samples
-  double min_accel_mps2 = 0.05;   ///< a needs |z''| above this somewhere
-  double max_condition = 1e5;     ///< refuse a scaled (a, b, N) information worse than this
-  double max_rel_halfwidth = 0.25;  ///< refuse when a or b's 95 % half-width exceeds this x value
+  double min_accel_mps2 = 0.05;      ///< a needs |z''| above this somewhere
+  double max_condition = 1e5;        ///< refuse a scaled (a, b, N) information worse than this
+  double max_rel_halfwidth = 0.25;   ///< refuse when a or b's 95 % half-width exceeds this x value
   struct MeasurementPath {
     double rate_hz = 80.0;
     double latency_s = 0.0;
@@ -93,36 +93,36 @@ struct Interval {
 };
 
 struct Excitation {
-  double max_speed_mps = 0;       ///< max |z'| (recorded velocity, else the re-simulation)
-  double speed_fraction = 0;      ///< fraction of samples with |z'| >= min_speed
-  double max_accel_mps2 = 0;      ///< max |z''| of the re-simulation
-  double force_std_n = 0;         ///< standard deviation of the applied force
-  double condition_number = 0;    ///< of the scaled (a, b, N) information
-  std::string weakest;            ///< parameter that dominates the weakest direction
+  double max_speed_mps = 0;     ///< max |z'| (recorded velocity, else the re-simulation)
+  double speed_fraction = 0;    ///< fraction of samples with |z'| >= min_speed
+  double max_accel_mps2 = 0;    ///< max |z''| of the re-simulation
+  double force_std_n = 0;       ///< standard deviation of the applied force
+  double condition_number = 0;  ///< of the scaled (a, b, N) information
+  std::string weakest;          ///< parameter that dominates the weakest direction
 };
 
 /// Re-simulation for plots and the residual.
 struct FitTrace {
-  std::vector<double> t_s, depth_meas_m, depth_sim_m, velocity_sim_mps, velocity_meas_mps,
-      force_n;
+  std::vector<double> t_s, depth_meas_m, depth_sim_m, velocity_sim_mps, velocity_meas_mps, force_n;
   std::vector<int> window;
 };
 
 struct Estimate {
   bool ok = false;
-  std::string reason;                  ///< why refused (empty when ok)
+  std::string reason;  ///< why refused (empty when ok)
   std::vector<std::string> warnings;
-  core::DepthModel model;              ///< a, b, N (when ok)
-  Interval a_ci, b_ci, N_ci;           ///< 95 % intervals
+  core::DepthModel model;                        ///< a, b, N (when ok)
+  Interval a_ci, b_ci, N_ci;                     ///< 95 % intervals
   double sigma_a = 0, sigma_b = 0, sigma_N = 0;  ///< statistical (sandwich) standard deviations
-  double fit_rmse_m = 0;               ///< RMS of z_meas - z_sim [m]
-  double residual_corr_s = 0;          ///< correlation length of the residual [s]
+  double fit_rmse_m = 0;                         ///< RMS of z_meas - z_sim [m]
+  double residual_corr_s = 0;                    ///< correlation length of the residual [s]
   std::size_t samples = 0, windows = 0;
   int iterations = 0;
   Excitation excitation;
   core::DepthModel path_bias;          ///< bias of the measurement path that was removed
   std::vector<double> window_force_n;  ///< per window: constant force the model misses [N]
-  double local_force_max_n = 0;        ///< 80th percentile of |force the model misses| over ~1 s pieces [N]  ///< per-window constant force the model misses [N]
+  double local_force_max_n = 0;  ///< 80th percentile of |force the model misses| over ~1 s pieces
+                                 ///< [N]  ///< per-window constant force the model misses [N]
   FitTrace trace;
 };
 

@@ -42,8 +42,8 @@ struct Truth {
 };
 
 struct DiveOptions {
-  double rate_hz = 100.0;     ///< control / state rate
-  int substeps = 10;          ///< plant RK4 steps per control period (the sensor sees them)
+  double rate_hz = 100.0;  ///< control / state rate
+  int substeps = 10;       ///< plant RK4 steps per control period (the sensor sees them)
   double start_depth_m = 0.0;
   double start_velocity_mps = 0.0;
   std::optional<SensorModel> sensor;  ///< with filter: filter_params_for(*sensor) unless `filter`
@@ -67,8 +67,8 @@ struct Leg {
 
 /// Closed loop: `legs` flown by a controller/generator that believe `flown_with` while the
 /// plant is `truth`. Fails (ok = false, error) on a plan rejection or a leg timeout.
-Dive fly_mission(const core::VehicleParams& flown_with, const Truth& truth, const std::vector<Leg>& legs,
-                 const DiveOptions& o = {});
+Dive fly_mission(const core::VehicleParams& flown_with, const Truth& truth,
+                 const std::vector<Leg>& legs, const DiveOptions& o = {});
 
 /// The record uuv_ident would read from this dive (states + applied force).
 DiveRecord to_record(const Dive& d);

@@ -22,16 +22,28 @@
 namespace uuv::mcap::idl {
 
 enum class Primitive {
-  Bool, Octet, Char, Int8, UInt8, Int16, UInt16, Int32, UInt32, Int64, UInt64, Float, Double
+  Bool,
+  Octet,
+  Char,
+  Int8,
+  UInt8,
+  Int16,
+  UInt16,
+  Int32,
+  UInt32,
+  Int64,
+  UInt64,
+  Float,
+  Double
 };
 
 struct TypeRef {
   enum class Kind { Primitive, String, Sequence, Named };
   Kind kind = Kind::Primitive;
   Primitive primitive = Primitive::Int32;
-  std::uint32_t bound = 0;          // String / Sequence: max length, 0 = unbounded
-  std::string name;                 // Named: fully scoped ("uuv::msg::VehicleId")
-  std::shared_ptr<TypeRef> element; // Sequence element type
+  std::uint32_t bound = 0;           // String / Sequence: max length, 0 = unbounded
+  std::string name;                  // Named: fully scoped ("uuv::msg::VehicleId")
+  std::shared_ptr<TypeRef> element;  // Sequence element type
 };
 
 struct Member {
@@ -49,7 +61,7 @@ struct Struct {
 struct Enum {
   std::string name;
   std::vector<std::pair<std::string, std::int64_t>> enumerators;  // in declaration order
-  std::string name_of(std::int64_t value) const;  // "" if none
+  std::string name_of(std::int64_t value) const;                  // "" if none
 };
 
 struct Typedef {

@@ -21,9 +21,9 @@
 namespace uuv::mcap {
 
 struct ReaderOptions {
-  bool use_summary = true;        // false: always linear-scan
-  bool verify_data_crc = true;    // check Data End's data_section_crc (if non-zero) at open()
-  bool verify_chunk_crc = true;   // check each chunk's uncompressed_crc (if non-zero) when decoded
+  bool use_summary = true;       // false: always linear-scan
+  bool verify_data_crc = true;   // check Data End's data_section_crc (if non-zero) at open()
+  bool verify_chunk_crc = true;  // check each chunk's uncompressed_crc (if non-zero) when decoded
   /// strict: a CRC mismatch or a corrupt *complete* record is an error.
   /// lenient (used by recover()): such chunks are skipped with a warning.
   bool strict = true;
@@ -40,8 +40,8 @@ struct MessageView {
   std::uint64_t publish_time = 0;
   const std::uint8_t* data = nullptr;  // valid during the callback only
   std::size_t size = 0;
-  const Channel* channel = nullptr;    // nullptr if the channel id is unknown
-  const Schema* schema = nullptr;      // nullptr for schemaless / unknown schema
+  const Channel* channel = nullptr;  // nullptr if the channel id is unknown
+  const Schema* schema = nullptr;    // nullptr for schemaless / unknown schema
 };
 
 struct Message {

@@ -13,11 +13,11 @@ namespace uuv::mcap {
 struct RecoverResult {
   bool ok = false;
   std::string error;
-  std::uint64_t messages = 0;        // messages written to `out`
-  std::uint64_t chunks_read = 0;     // chunks of `in` that were readable
-  bool input_truncated = false;      // `in` ended mid-record / without Data End
-  bool input_had_summary = false;    // `in` had a valid summary (copy is still rewritten)
-  std::vector<std::string> warnings; // skipped corrupt chunks etc.
+  std::uint64_t messages = 0;         // messages written to `out`
+  std::uint64_t chunks_read = 0;      // chunks of `in` that were readable
+  bool input_truncated = false;       // `in` ended mid-record / without Data End
+  bool input_had_summary = false;     // `in` had a valid summary (copy is still rewritten)
+  std::vector<std::string> warnings;  // skipped corrupt chunks etc.
 };
 
 /// Reads `in` leniently (chunk CRC mismatches / corrupt chunks are skipped and

@@ -40,9 +40,9 @@ class Error : public std::runtime_error {
 };
 
 struct Schema {
-  std::uint16_t id = 0;       // never 0 for a real schema (0 = "no schema")
-  std::string name;           // e.g. "uuv::msg::VehicleState"
-  std::string encoding;       // e.g. "omgidl"
+  std::uint16_t id = 0;  // never 0 for a real schema (0 = "no schema")
+  std::string name;      // e.g. "uuv::msg::VehicleState"
+  std::string encoding;  // e.g. "omgidl"
   std::vector<std::uint8_t> data;
   std::string data_string() const { return std::string(data.begin(), data.end()); }
 };
@@ -57,14 +57,14 @@ struct Channel {
 
 /// One chunk of the data section, from a Chunk Index (summary) or a linear scan.
 struct ChunkInfo {
-  std::uint64_t offset = 0;          // file offset of the Chunk record's opcode byte
-  std::uint64_t length = 0;          // record length incl. the 9-byte opcode+length prefix
-  std::uint64_t start_time = 0;      // message_start_time
-  std::uint64_t end_time = 0;        // message_end_time
+  std::uint64_t offset = 0;      // file offset of the Chunk record's opcode byte
+  std::uint64_t length = 0;      // record length incl. the 9-byte opcode+length prefix
+  std::uint64_t start_time = 0;  // message_start_time
+  std::uint64_t end_time = 0;    // message_end_time
   std::uint64_t compressed_size = 0;
   std::uint64_t uncompressed_size = 0;
   std::uint32_t uncompressed_crc = 0;
-  std::string compression;           // "" or "zstd" (lz4 is not supported by this reader)
+  std::string compression;                 // "" or "zstd" (lz4 is not supported by this reader)
   std::uint64_t message_index_offset = 0;  // first Message Index record after the chunk (0 = none)
   std::uint64_t message_index_length = 0;
   std::map<std::uint16_t, std::uint64_t> message_index_offsets;
@@ -104,6 +104,8 @@ struct Statistics {
 /// zlib/IEEE CRC-32 (crc32("123456789") == 0xCBF43926). Incremental like zlib:
 /// crc = crc32_update(0, a, n); crc = crc32_update(crc, b, m);
 std::uint32_t crc32_update(std::uint32_t crc, const void* data, std::size_t size);
-inline std::uint32_t crc32(const void* data, std::size_t size) { return crc32_update(0, data, size); }
+inline std::uint32_t crc32(const void* data, std::size_t size) {
+  return crc32_update(0, data, size);
+}
 
 }  // namespace uuv::mcap

@@ -47,21 +47,21 @@ namespace uuv::vehicle {
 /// The vehicle model of the prediction [Eq. 88] (used only while a force is known).
 struct DepthFilterModel {
   bool enabled = false;
-  double a_kg = 0;          ///< a^ = m - Z_wdot [kg] (> 0)
-  double b_kg_per_m = 0;    ///< b^ [kg/m] (>= 0)
-  double N_n = 0;           ///< N^ = B - W [N]
-  double accel_psd = 1e-3;  ///< white acceleration PSD [m^2/s^3]
-  double bias_psd = 1e-2;   ///< random-walk PSD of beta = d/a [m^2/s^5]
+  double a_kg = 0;               ///< a^ = m - Z_wdot [kg] (> 0)
+  double b_kg_per_m = 0;         ///< b^ [kg/m] (>= 0)
+  double N_n = 0;                ///< N^ = B - W [N]
+  double accel_psd = 1e-3;       ///< white acceleration PSD [m^2/s^3]
+  double bias_psd = 1e-2;        ///< random-walk PSD of beta = d/a [m^2/s^5]
   double force_timeout_s = 0.5;  ///< a force not renewed for this long is unknown [s]
   core::SurfaceParams surface;   ///< the water surface (hull_height 0: none)
 };
 
 struct DepthFilterParams {
-  double measurement_sigma_m = 0.003;     ///< sigma_z of one depth reading [m]
-  double jerk_psd = 0.02;                 ///< q [m^2/s^5]: larger follows faster, noisier
-  double init_velocity_sigma_mps = 0.5;   ///< initial sigma of v (v0 = 0) [m/s]
-  double init_accel_sigma_mps2 = 0.5;     ///< initial sigma of a (a0 = 0) [m/s^2]
-  DepthFilterModel model;                 ///< disabled: constant acceleration only
+  double measurement_sigma_m = 0.003;    ///< sigma_z of one depth reading [m]
+  double jerk_psd = 0.02;                ///< q [m^2/s^5]: larger follows faster, noisier
+  double init_velocity_sigma_mps = 0.5;  ///< initial sigma of v (v0 = 0) [m/s]
+  double init_accel_sigma_mps2 = 0.5;    ///< initial sigma of a (a0 = 0) [m/s^2]
+  DepthFilterModel model;                ///< disabled: constant acceleration only
 
   std::string validate() const;
 };
@@ -112,7 +112,8 @@ class DepthFilter {
  private:
   double model_accel(double z, double v) const {  // g = (u - b v|v| - N + s) / a  [Eq. 97, d = 0]
     const DepthFilterModel& m = p_.model;
-    return (u_ - m.b_kg_per_m * v * std::fabs(v) - m.N_n + m.surface.force_n(z, v, m.a_kg, m.N_n)) / m.a_kg;
+    return (u_ - m.b_kg_per_m * v * std::fabs(v) - m.N_n + m.surface.force_n(z, v, m.a_kg, m.N_n)) /
+           m.a_kg;
   }
   /// dg/dz, dg/dv at (z, v).
   void model_jacobian(double z, double v, double& gz, double& gv) const;

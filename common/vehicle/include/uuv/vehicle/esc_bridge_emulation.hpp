@@ -60,10 +60,10 @@ class EscBridgeEmulation {
   };
 
   struct Counters {
-    std::uint64_t frames = 0;      ///< valid $PWM sentences
-    std::uint64_t rejected = 0;    ///< lines that were not a valid $PWM sentence for this table
-    std::uint64_t seq_gaps = 0;    ///< frames whose seq was not previous + 1
-    std::uint64_t timeouts = 0;    ///< transitions to neutral on silence
+    std::uint64_t frames = 0;    ///< valid $PWM sentences
+    std::uint64_t rejected = 0;  ///< lines that were not a valid $PWM sentence for this table
+    std::uint64_t seq_gaps = 0;  ///< frames whose seq was not previous + 1
+    std::uint64_t timeouts = 0;  ///< transitions to neutral on silence
   };
 
   /// Bytes from the serial line received at t_s. on_frame(const proto::PwmFrame&, double
@@ -112,9 +112,9 @@ class EscBridgeEmulation {
 };
 
 struct PressureEmulationParams {
-  PressureParams fluid;      ///< rho, g, p_surface (as the depth-sensor config)
-  double rate_hz = 80.0;     ///< readings per second
-  double latency_s = 0.0;    ///< sampling instant -> sentence on the line [s]
+  PressureParams fluid;    ///< rho, g, p_surface (as the depth-sensor config)
+  double rate_hz = 80.0;   ///< readings per second
+  double latency_s = 0.0;  ///< sampling instant -> sentence on the line [s]
   double temperature_c = 12.0;
 
   std::string validate() const;

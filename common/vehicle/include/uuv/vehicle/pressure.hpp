@@ -13,11 +13,11 @@
 namespace uuv::vehicle {
 
 struct PressureParams {
-  double density_kg_m3 = 1025.0;           ///< rho
-  double gravity_mps2 = 9.80665;           ///< g
-  double surface_pressure_pa = 101325.0;   ///< p_surface (absolute)
-  double min_pa = 80'000.0;                ///< sensor range: readings outside are invalid
-  double max_pa = 3'000'000.0;             ///< (defaults: a 30 bar absolute sensor)
+  double density_kg_m3 = 1025.0;          ///< rho
+  double gravity_mps2 = 9.80665;          ///< g
+  double surface_pressure_pa = 101325.0;  ///< p_surface (absolute)
+  double min_pa = 80'000.0;               ///< sensor range: readings outside are invalid
+  double max_pa = 3'000'000.0;            ///< (defaults: a 30 bar absolute sensor)
 
   /// Empty when valid, else the reason (names the field).
   std::string validate() const;

@@ -13,8 +13,8 @@
 // filter side is uuv::vehicle::DepthFilter driven exactly like services/depth_sensor/main.cpp:
 // init() at the first reading, predict_to(t_reading) + update(z) per reading, set_force(t, u)
 // when the applied force is given (on_force: the vehicle-model prediction of the service's
-// default `prediction: model`), and predict_to(t_tick) to publish between readings. Nothing allocates per call except the
-// reading queue (bounded by rate x latency).
+// default `prediction: model`), and predict_to(t_tick) to publish between readings. Nothing
+// allocates per call except the reading queue (bounded by rate x latency).
 #pragma once
 
 #include <cstdint>
@@ -81,8 +81,7 @@ struct DepthEstimate {
 /// each control tick. Times must not decrease.
 class SensedDepthPath {
  public:
-  SensedDepthPath(const DepthSensorModel& m, const DepthFilterParams& f)
-      : sensor_(m), filter_(f) {}
+  SensedDepthPath(const DepthSensorModel& m, const DepthFilterParams& f) : sensor_(m), filter_(f) {}
   explicit SensedDepthPath(const DepthSensorModel& m) : SensedDepthPath(m, filter_params_for(m)) {}
 
   /// The plant's true depth at t (call at every integration step, t increasing). Takes the

@@ -43,8 +43,10 @@ class LockstepWait {
   /// fast_count re-sends every fast_period_ns first, then every republish_period_ns.
   explicit LockstepWait(Nanos startup_end_ns, Nanos republish_period_ns = kRepublishNs,
                         Nanos fast_period_ns = 0, int fast_count = 0)
-      : startup_end_(startup_end_ns), republish_period_(republish_period_ns),
-        fast_period_(fast_period_ns), fast_left_(fast_count) {}
+      : startup_end_(startup_end_ns),
+        republish_period_(republish_period_ns),
+        fast_period_(fast_period_ns),
+        fast_left_(fast_count) {}
 
   /// The wait for the answer to state k starts at now_ns (state k was just published).
   void begin(std::uint64_t k, Nanos now_ns);

@@ -82,16 +82,16 @@ class ThrustCurve {
 
 struct ThrusterSpec {
   std::string name;
-  int channel = 0;        ///< output channel (PCA9685 channel; position on the serial line)
-  double direction = 1;   ///< +1: forward pushes down (+z); -1: forward pushes up
-  double weight = 1;      ///< share of the heave force
-  double min_n = 0;       ///< own-force limits [N] (min < 0 < max)
+  int channel = 0;       ///< output channel (PCA9685 channel; position on the serial line)
+  double direction = 1;  ///< +1: forward pushes down (+z); -1: forward pushes up
+  double weight = 1;     ///< share of the heave force
+  double min_n = 0;      ///< own-force limits [N] (min < 0 < max)
   double max_n = 0;
 };
 
 struct Allocation {
-  double heave_n = 0;       ///< achieved heave force after saturation [N]
-  double scale = 1;         ///< s in (0, 1]; < 1 when saturated
+  double heave_n = 0;  ///< achieved heave force after saturation [N]
+  double scale = 1;    ///< s in (0, 1]; < 1 when saturated
   bool saturated = false;
   std::size_t count = 0;
   std::array<double, kMaxThrusters> force_n{};  ///< own force of thruster i [N]

@@ -1,12 +1,12 @@
 // Options shared by Publisher<T> and Subscriber<T>.
 #pragma once
 
+#include <fastdds/rtps/common/Time_t.h>
+
 #include <chrono>
 #include <cstdint>
-#include <optional>
-
 #include <fastdds/dds/core/policy/QosPolicies.hpp>
-#include <fastdds/rtps/common/Time_t.h>
+#include <optional>
 #include <string>
 
 #include "uuv/dds/qos_events.hpp"
@@ -29,7 +29,8 @@ struct EndpointOptions {
   std::optional<std::chrono::nanoseconds> deadline;
   /// Reader history depth override (keep last N per instance, and room for N samples): a
   /// lockstep monitor that must not lose samples while it lags behind the loop.
-  std::optional<int32_t> history_depth;  ///< readers and writers: KEEP_LAST depth / KEEP_ALL per-instance limit
+  std::optional<int32_t>
+      history_depth;  ///< readers and writers: KEEP_LAST depth / KEEP_ALL per-instance limit
 };
 
 /// The data representation of every endpoint (DataRepresentationQosPolicy): XCDR1, what

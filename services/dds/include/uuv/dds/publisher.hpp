@@ -44,7 +44,7 @@ class Publisher {
       if (core_->publisher()->get_datawriter_qos_from_profile(profile_, qos) ==
           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
         qos.representation().m_value = {kDataRepresentation};  // explicit XCDR1 (endpoint.hpp)
-        core_->adjust_writer_qos(Traits::kName, qos);  // ownership (participant.hpp)
+        core_->adjust_writer_qos(Traits::kName, qos);          // ownership (participant.hpp)
         if (options.deadline) qos.deadline().period = to_duration(*options.deadline);
         if (options.history_depth) {  // KEEP_LAST: the depth; KEEP_ALL: the per-instance limit
           const int32_t n = *options.history_depth;

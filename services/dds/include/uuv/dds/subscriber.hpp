@@ -75,7 +75,8 @@ class Subscriber {
       fdds::DataReaderQos qos;
       if (core_->subscriber()->get_datareader_qos_from_profile(profile_, qos) ==
           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-        qos.type_consistency().representation.m_value = {kDataRepresentation};  // explicit XCDR1 (endpoint.hpp)
+        qos.type_consistency().representation.m_value = {
+            kDataRepresentation};                      // explicit XCDR1 (endpoint.hpp)
         core_->adjust_reader_qos(Traits::kName, qos);  // ownership (participant.hpp)
         if (options.deadline) qos.deadline().period = to_duration(*options.deadline);
         if (options.history_depth) {
@@ -143,7 +144,9 @@ class Subscriber {
 
   /// As take_all(out), and appends each sample's metadata (writer GUID, sequence number,
   /// DDS timestamps) to `meta`: meta[i] belongs to out[i] for the appended range.
-  std::size_t take_all(std::vector<T>& out, std::vector<SampleMeta>& meta) { return take_into(out, &meta); }
+  std::size_t take_all(std::vector<T>& out, std::vector<SampleMeta>& meta) {
+    return take_into(out, &meta);
+  }
 
   std::vector<T> take_all() {
     std::vector<T> out;
@@ -163,8 +166,9 @@ class Subscriber {
     }
     const auto ns = std::max<std::int64_t>(0, timeout.count());
     fdds::ConditionSeq active;
-    waitset_.wait(active, eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1'000'000'000),
-                                                         static_cast<uint32_t>(ns % 1'000'000'000)));
+    waitset_.wait(active,
+                  eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1'000'000'000),
+                                                 static_cast<uint32_t>(ns % 1'000'000'000)));
     if (guard_.get_trigger_value()) {
       guard_.set_trigger_value(false);
       return false;
@@ -214,7 +218,8 @@ class Subscriber {
       meta->reception_timestamp_ns = to_ns(info.reception_timestamp);
       const auto& g = info.sample_identity.writer_guid();
       std::copy(std::begin(g.guidPrefix.value), std::end(g.guidPrefix.value), meta->writer.begin());
-      std::copy(std::begin(g.entityId.value), std::end(g.entityId.value), meta->writer.begin() + 12);
+      std::copy(std::begin(g.entityId.value), std::end(g.entityId.value),
+                meta->writer.begin() + 12);
       meta->writer_seq = info.sample_identity.sequence_number().to64long();
     }
   }

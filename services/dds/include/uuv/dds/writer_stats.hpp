@@ -4,12 +4,11 @@
 // samples never reached them and a hot-standby handover can be measured.
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "uuv/dds/subscriber.hpp"
