@@ -3,10 +3,11 @@
 //  - thrust: vehicle::SimVehicle = the driver's vehicle::ThrusterInterface (trust boundary,
 //    contract: --arm / --arm-delay, lifecycle, watchdog, one clamp; uuv/thruster_status).
 //  - sensor: uuv/vehicle_state k stamped on the nominal grid, step_k = k, seq = k + 1.
-// Realtime: state k goes out once its stamp is past (SimVehicle::catch_up). Lockstep: waits for the ACCEPTED answer to state k, never
-// substitutes a step (wall time: only the StallDetector), steps in the command reader's DDS
-// listener, which has its own participant (sim_lockstep.hpp; services/README.md: Lockstep).
-// Outputs: --trace (sim_trace.hpp), --report and the summary line (sim_report.hpp).
+// Realtime: state k goes out once its stamp is past (SimVehicle::catch_up). Lockstep: waits for the
+// ACCEPTED answer to state k, never substitutes a step (wall time: only the StallDetector), steps
+// in the command reader's DDS listener, which has its own participant (sim_lockstep.hpp;
+// services/README.md: Lockstep). Outputs: --trace (sim_trace.hpp), --report and the summary line
+// (sim_report.hpp).
 #include <algorithm>
 #include <chrono>
 #include <cstring>
@@ -39,15 +40,20 @@ using SteadyClock = std::chrono::steady_clock;
 class Simulator {
  public:
   Simulator(service::Context& ctx, const Options& o, std::unique_ptr<vehicle::SimPlant> plant)
-      : ctx_(ctx), o_(o), lockstep_(ctx.lockstep()),
-        veh_(std::move(plant), contract_params(ctx, o), ctx.vehicle, ctx.period_ns, 1.0 / ctx.rate_hz),
+      : ctx_(ctx),
+        o_(o),
+        lockstep_(ctx.lockstep()),
+        veh_(std::move(plant), contract_params(ctx, o), ctx.vehicle, ctx.period_ns,
+             1.0 / ctx.rate_hz),
         thrust_(veh_.thrust()),
         cmd_in_(ctx, thrust_),
         part_(service::participant_options(ctx)),
         state_pub_(part_, service::periodic_endpoint(ctx, dds::Role::kWriter)),
-        cmd_part_(lockstep_ ? std::make_optional<dds::Participant>(command_participant(ctx)) : std::nullopt),
-        cmd_sub_(cmd_part_ ? *cmd_part_ : part_, service::periodic_endpoint(ctx, dds::Role::kReader),
-                 lockstep_ ? std::function<void()>([this] { on_commands(); }) : std::function<void()>()),
+        cmd_part_(lockstep_ ? std::make_optional<dds::Participant>(command_participant(ctx))
+                            : std::nullopt),
+        cmd_sub_(
+            cmd_part_ ? *cmd_part_ : part_, service::periodic_endpoint(ctx, dds::Role::kReader),
+            lockstep_ ? std::function<void()>([this] { on_commands(); }) : std::function<void()>()),
         status_pub_(part_, service::status_endpoint(ctx)),  // lockstep: no deadline
         stall_(1'000'000'000, stack::from_s(o.step_timeout_s)),
         report_(ctx),
@@ -76,7 +82,8 @@ class Simulator {
     const stack::StateSample s = veh_.state();
     latency_.sent(s.seq);
     const auto t0 = SteadyClock::now();
-    if (!state_pub_.write(dds::to_msg(s, ctx_.vehicle_id))) ctx_.log->warn("VehicleState {} was not written", s.step_k);
+    if (!state_pub_.write(dds::to_msg(s, ctx_.vehicle_id)))
+      ctx_.log->warn("VehicleState {} was not written", s.step_k);
     if (lockstep_) steps_.wrote(t0, SteadyClock::now());
   }
 
@@ -116,22 +123,29 @@ class Simulator {
     do {
       const Nanos due = veh_.stamp(veh_.k() + 1);
       for (Nanos t = now(); t < due && !dds::shutdown_requested(); t = now()) {
-        if (cmd_sub_.wait(std::chrono::nanoseconds(std::min<Nanos>(due - t, 100'000'000)))) drain(service::wall_ns());
+        if (cmd_sub_.wait(std::chrono::nanoseconds(std::min<Nanos>(due - t, 100'000'000))))
+          drain(service::wall_ns());
       }
       if (dds::shutdown_requested()) break;
-      if (const auto c = veh_.catch_up(now())) coasted_ += c, ++overruns_;  // the water moves on
+      if (const auto c = veh_.catch_up(now())) {  // the water moves on
+        coasted_ += c;
+        ++overruns_;
+      }
       drain(service::wall_ns());
     } while (step(k, mono_ns()));
     return 0;
   }
 
-  void take() { cmds_.clear(), meta_.clear(), cmd_sub_.take_all(cmds_, meta_); }
+  void take() {
+    cmds_.clear();
+    meta_.clear();
+    cmd_sub_.take_all(cmds_, meta_);
+  }
 
   void drain(Nanos guard_ns) {
     take();
     for (std::size_t i = 0; i < cmds_.size(); ++i) {
-      if (cmds_[i].vehicle_id() == ctx_.vehicle_id)
-        offer(cmds_[i], meta_[i], guard_ns, mono_ns());
+      if (cmds_[i].vehicle_id() == ctx_.vehicle_id) offer(cmds_[i], meta_[i], guard_ns, mono_ns());
     }
   }
 
@@ -181,32 +195,39 @@ class Simulator {
       if (dds::shutdown_requested()) break;
       const Nanos now = mono_ns();
       const std::uint64_t k = run_.step();
-      if (k != seen) stall_.progress(run_.progress_ns()), seen = k;
+      if (k != seen) {
+        stall_.progress(run_.progress_ns());
+        seen = k;
+      }
       if (k == 0) {  // poll(): kWait once state 0 is answered
         std::lock_guard<std::mutex> lock(run_.mu);
         const auto a = wait_.poll(now);
         if (a == vehicle::LockstepWait::Action::kRepublish) publish_state();
         if (a != vehicle::LockstepWait::Action::kStartupTimeout) continue;
         log_startup_timeout(*ctx_.log, o_.startup_timeout_s, ctx_.vehicle_id, ctx_.domain_id);
-        return run_.stop(1), 1;
+        run_.stop(1);
+        return 1;
       }
       if (stalled(*ctx_.log, stall_, now, k, o_.step_timeout_s)) {
         std::lock_guard<std::mutex> lock(run_.mu);
-        return run_.stop(1), 1;
+        run_.stop(1);
+        return 1;
       }
     }
     std::lock_guard<std::mutex> lock(run_.mu);
-    return run_.stop(0), 0;
+    run_.stop(0);
+    return 0;
   }
 
   void finish() {
     std::lock_guard<std::mutex> lock(run_.mu);  // the listener is out (and stays out)
     run_.stepping = false;
     trace_.close();
-    cmd_in_.report(report_), report_["coasted_periods"] = coasted_;
+    cmd_in_.report(report_);
+    report_["coasted_periods"] = coasted_;
     write_outputs(report_, *ctx_.log, ctx_.report_file, veh_, ctx_.rate_hz, latency_,
-                  {cmd_in_.received(), stall_.warnings(), overruns_, state_pub_.offered_deadline_missed(),
-                   cmd_sub_.requested_deadline_missed()},
+                  {cmd_in_.received(), stall_.warnings(), overruns_,
+                   state_pub_.offered_deadline_missed(), cmd_sub_.requested_deadline_missed()},
                   o_.plant.model, lockstep_ ? &steps_ : nullptr);
   }
 
@@ -216,7 +237,7 @@ class Simulator {
   vehicle::SimVehicle veh_;
   vehicle::ThrusterInterface& thrust_;
   service::ThrustInput cmd_in_;  ///< the command input: trust boundary, commands_by_writer
-  LockstepRun run_;  ///< declared before the command reader whose listener uses it
+  LockstepRun run_;              ///< declared before the command reader whose listener uses it
   dds::Participant part_;
   dds::Publisher<msg::VehicleState> state_pub_;
   std::optional<dds::Participant> cmd_part_;  ///< lockstep: the command reader's own participant
@@ -231,7 +252,9 @@ class Simulator {
   AnswerLatency latency_;
   StepTimes steps_;
   TraceFile trace_;
-  std::uint64_t overruns_ = 0, k_ = 0, coasted_ = 0;  ///< k_: lockstep, the step waited for
+  std::uint64_t overruns_ = 0;
+  std::uint64_t k_ = 0;  ///< lockstep: the step waited for
+  std::uint64_t coasted_ = 0;
 };
 
 }  // namespace
@@ -244,7 +267,8 @@ int main(int argc, char** argv) {
       argc, argv, "plant_simulator", [&](CLI::App& app) { sim::add_options(app, o); },
       [&](service::Context& ctx) -> int {
         std::unique_ptr<vehicle::SimPlant> plant = sim::load_plant(ctx, o);
-        return plant ? sim::Simulator(ctx, o, std::move(plant)).run() : 2;  // 2: load_plant said why
+        return plant ? sim::Simulator(ctx, o, std::move(plant)).run()
+                     : 2;  // 2: load_plant said why
       },
       service::kReportOption);
 }

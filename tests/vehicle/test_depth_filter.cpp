@@ -18,7 +18,10 @@ struct Truth {
 /// hold, min-jerk ascent to 1 m over 26..34 s, hold to 50 s.
 Truth dive(double t) {
   struct Seg {
-    double t0, t1, z0, z1;
+    double t0;
+    double t1;
+    double z0;
+    double z1;
   };
   const Seg segs[] = {{3.0, 11.0, 0.5, 4.0}, {26.0, 34.0, 4.0, 1.0}};
   Truth x{0.5, 0, 0};
@@ -64,8 +67,8 @@ TEST(DepthFilter, ProcessNoiseComposes) {
   const double q = 0.3, a = 0.013, b = 0.027;
   const DepthFilter::Mat3 F = DepthFilter::transition(b);
   const DepthFilter::Mat3 lhs = DepthFilter::process_noise(q, a + b);
-  const DepthFilter::Mat3 rhs = F * DepthFilter::process_noise(q, a) * F.transpose() +
-                   DepthFilter::process_noise(q, b);
+  const DepthFilter::Mat3 rhs =
+      F * DepthFilter::process_noise(q, a) * F.transpose() + DepthFilter::process_noise(q, b);
   EXPECT_LT((lhs - rhs).cwiseAbs().maxCoeff(), 1e-15);
 }
 

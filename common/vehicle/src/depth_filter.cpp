@@ -59,7 +59,10 @@ void DepthFilter::predict_to(double t_s) {
   if (model_ && t_s - force_t_ > p_.model.force_timeout_s) {
     // The force expired at force_t_ + timeout: the model up to then, constant acceleration after.
     const double t_exp = force_t_ + p_.model.force_timeout_s;
-    if (t_exp > t_) predict_model(t_exp - t_), t_ = t_exp;
+    if (t_exp > t_) {
+      predict_model(t_exp - t_);
+      t_ = t_exp;
+    }
     change_variables(false);
     model_ = false;
     ++exits_;
@@ -81,7 +84,8 @@ void DepthFilter::model_jacobian(double z, double v, double& gz, double& gv) con
   gz = 0.0;
   gv = -2.0 * m.b_kg_per_m * std::fabs(v) / m.a_kg;
   if (m.surface.enabled() && z < 0) {  // s = f(z) (W + N) - c v, f = min(1, -z / h)
-    if (-z < m.surface.hull_height_m) gz = -(m.surface.weight_n + m.N_n) / (m.surface.hull_height_m * m.a_kg);
+    if (-z < m.surface.hull_height_m)
+      gz = -(m.surface.weight_n + m.N_n) / (m.surface.hull_height_m * m.a_kg);
     gv -= m.surface.damping_kg_per_s(m.a_kg, m.N_n) / m.a_kg;
   }
 }
