@@ -11,15 +11,15 @@ processes (`python3 -c 'while 1: pass'`) saturating both cores, and prints per r
 Where the wall time goes: per run also the step time p50/p99 (state write to state write),
 the time inside the state write (KEEP_ALL back-pressure from a lagging reader), the CPU time
 per step of every service (their reports' cpu_s / steps; 2 cores give at most 2 s of CPU per
-wall second) and the controller's total wait for setpoints. With --floor (default when
+wall second) and the controller's total wait for the generator's plan decisions. With --floor (default when
 uuv_dds_pingpong is in --bin, a build with -DUUV_BUILD_BENCH=ON) the same conditions also run
 the bare floor: one loopback round trip per step with the lockstep QoS and no work
 (uuv_dds_pingpong --lockstep), i.e. the speed the stack could reach if it did nothing else.
 
   python3 bench/lockstep_bench.py --bin build/bin [--domain 110] [--runs 3] [--duration 48]
                                   [--json out.json]
-Also printed per run: the controller's setpoint waits (states that had to wait for their
-setpoint) and the 1-minute load average at the end of the run (the machine may be shared).
+Also printed per run: the controller's plan waits (states that had to wait for the generator's
+watermark) and the 1-minute load average at the end of the run (the machine may be shared).
 Run it inside a network namespace or on an otherwise quiet DDS domain.
 """
 import argparse
@@ -121,15 +121,15 @@ def run(args, domain, load, tmp):
     # CPU per step of each service and in all (2 cores: 2 s of CPU per wall second at most)
     cpu_us = {n: 1e6 * float(r[n].get("cpu_s", 0.0)) / steps if steps else 0.0 for n in rep}
     return {"load": load, "steps": steps, "wall_s": wall, "loadavg_1min": os.getloadavg()[0],
-            "setpoint_waits": int(r["controller"].get("setpoint_waits", -1)),
+            "plan_waits": int(r["controller"].get("plan_waits", -1)),
             "speed_x": float(r["planner"].get("speed_x", 0.0)),
             "mean_step_us": 1e6 * float(sim_r.get("duration_s", wall)) / steps if steps else 0.0,
             "p50_us": float(step.get("p50", 0.0)), "p99_us": float(step.get("p99", 0.0)),
             "rtt_p50_us": float(rtt.get("p50") or 0.0), "rtt_p99_us": float(rtt.get("p99") or 0.0),
             "write_p99_us": float(write.get("p99") or 0.0), "write_max_us": float(write.get("max") or 0.0),
             "cpu_us_per_step": cpu_us, "cpu_us_per_step_total": sum(cpu_us.values()),
-            "setpoint_wait_total_ms": float(r["controller"].get("setpoint_wait_total_ms", 0.0)),
-            "setpoint_wait_max_ms": float(r["controller"].get("setpoint_wait_max_ms", 0.0)),
+            "plan_wait_total_ms": float(r["controller"].get("plan_wait_total_ms", 0.0)),
+            "plan_wait_max_ms": float(r["controller"].get("plan_wait_max_ms", 0.0)),
             "failsafe_commands": sum(v for k, v in r["controller"].get("modes", {}).items() if k.startswith("failsafe")),
             "neutral_steps": int(sim_r.get("neutral_steps", 0))}
 
@@ -170,11 +170,11 @@ def main():
                       f"{x['p50_us']:.0f} us p99 {x['p99_us']:.0f} us, round trip p50 {x['rtt_p50_us']:.0f} us, "
                       f"state write p99 {x['write_p99_us']:.0f} us max {x['write_max_us']:.0f} us, cpu/step "
                       + " ".join(f"{n} {v:.0f}" for n, v in x['cpu_us_per_step'].items())
-                      + f" = {x['cpu_us_per_step_total']:.0f} us, setpoint wait total {x['setpoint_wait_total_ms']:.0f} ms "
-                      f"max {x['setpoint_wait_max_ms']:.1f} ms, "
+                      + f" = {x['cpu_us_per_step_total']:.0f} us, plan wait total {x['plan_wait_total_ms']:.0f} ms "
+                      f"max {x['plan_wait_max_ms']:.1f} ms, "
                       f"floor (bare round trip) {x['floor_speed_x']:.1f}x p50 {x['floor_rtt_p50_us']:.0f} us, "
                       f"failsafe commands {x['failsafe_commands']}, "
-                      f"neutral steps {x['neutral_steps']}, controller setpoint waits {x['setpoint_waits']}, "
+                      f"neutral steps {x['neutral_steps']}, controller plan waits {x['plan_waits']}, "
                       f"load average {x['loadavg_1min']:.2f}", flush=True)
     print("\nlockstep at 100 Hz (median of runs)     speed   mean step   step p50   step p99   cpu/step (all)   floor")
     for load in loads:

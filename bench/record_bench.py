@@ -39,10 +39,10 @@ DOMAIN = {"off": 93, "on": 103}
 RECORDER_RT_PRIORITY = 40
 # Periodic topics: (topic, service whose --report counts what it published, report key, +n,
 # report key of seqs it assigned but did not publish). The simulator publishes state 0 and
-# one state per step (seq = k + 1); the generator skips the setpoints of states superseded
-# in a backlog (their seqs are gaps on the wire).
+# one state per step (seq = k + 1); the controller publishes one setpoint observation per
+# state it answers.
 PUBLISHED = [("uuv/vehicle_state", "plant_simulator", "steps", 1, None),
-             ("uuv/depth_setpoint", "trajectory_generator", "setpoints", 0, "setpoints_superseded"),
+             ("uuv/depth_setpoint", "controller", "setpoints", 0, None),
              ("uuv/thrust_command", "controller", "commands", 0, None)]
 
 

@@ -94,7 +94,7 @@ services:
     cap_add: [SYS_NICE]           # --rt-priority (SCHED_FIFO)
     command: [uuv_controller, --domain, "${UUV_DOMAIN:-42}", --vehicle-id, "${UUV_VEHICLE_ID:-seamor-1}",
               --vehicle, /opt/uuv/configs/vehicles/seamor.yaml, --profiles, /opt/uuv/configs/dds/profiles.xml,
-              --clock, realtime, --rate, "100", --on-setpoint-loss, hold, --rt-priority, "80"]
+              --clock, realtime, --rate, "100", --on-generator-loss, hold, --rt-priority, "80"]
     healthcheck:
       <<: *health
       test: [CMD, uuv-healthcheck, uuv_controller]

@@ -60,7 +60,7 @@ services:
     exec: uuv_controller
     args: [--domain, "${domain_id}", --vehicle-id, "${vehicle_id}", --vehicle, "${vehicle}",
            --profiles, "${profiles}", --clock, "${clock}", --rate, "${control_rate_hz}",
-           --on-setpoint-loss, hold, --rt-priority, "80"]
+           --on-generator-loss, hold, --rt-priority, "80"]
   - name: thruster_driver
     exec: uuv_wait_device
     args: ["/tmp/uuv-hil-${vehicle_id}-esc", --,

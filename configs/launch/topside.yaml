@@ -2,9 +2,9 @@
 # generator and the recorder. The vehicle side is vehicle.yaml (sensor + thrusters) or
 # vehicle_sim.yaml (plant simulator). Paths are relative to this file.
 #
-# Link loss: with the generator here, a cut link stops the setpoints at the vehicle, whose
-# controller holds depth (FAILSAFE_NO_SETPOINT); when the link returns the generator replans
-# from the vehicle's state and the mission goes on (tests/e2e/e2e_multihost.py). If the
+# Link loss: with the generator here, a cut link loses the generator at the vehicle, whose
+# controller flies the active plan to its end and holds its end depth (HOLD); when the link
+# returns the generator watches the vehicle again and the mission goes on (tests/e2e/e2e_multihost.py). If the
 # controller ran topside instead, the vehicle would lose its commands and the driver would
 # output neutral thrust: the vehicle surfaces on its positive net buoyancy.
 #

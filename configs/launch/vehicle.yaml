@@ -13,8 +13,9 @@
 #                               or  ->  --backend pca9685  (I2C PWM board, pca9685.device /dev/i2c-1)
 #   depth_sensor:    --backend file, --csv FILE  ->  --backend serial, --device /dev/ttyUSB1
 #                    (the sensor's microcontroller; --baud 115200)
-# Failsafes on this side (services/README.md): setpoints lost (topside or link down) ->
-# the controller holds depth (FAILSAFE_NO_SETPOINT; --on-setpoint-loss surface: 0 N instead); commands lost -> the driver outputs
+# Failsafes on this side (services/README.md): generator lost (topside or link down) ->
+# the controller flies the active plan to its end and holds its end depth (HOLD;
+# --on-generator-loss surface: 0 N instead); commands lost -> the driver outputs
 # neutral thrust; sensor dropout -> no states -> the controller commands 0 N.
 #
 # The state -> command path (sensor, controller, driver) runs under SCHED_FIFO (--rt-priority;
@@ -47,7 +48,7 @@ services:
     restart: true                     # stateless between samples: tracks again within ~1 s
     args: [--domain, "${domain_id}", --vehicle-id, "${vehicle_id}", --vehicle, "${vehicle}",
            --profiles, "${profiles}", --clock, "${clock}", --rate, "${control_rate_hz}",
-           --on-setpoint-loss, hold, --rt-priority, "80"]
+           --on-generator-loss, hold, --rt-priority, "80"]
   - name: thruster_driver
     exec: uuv_thruster_driver
     restart: true                     # restarts disarmed: neutral for --arm-delay, then armed

@@ -31,7 +31,7 @@ services:
     restart: true                     # stateless between samples: tracks again within ~1 s
     args: [--domain, "${domain_id}", --vehicle-id, "${vehicle_id}", --vehicle, "${vehicle}",
            --profiles, "${profiles}", --clock, "${clock}", --rate, "${control_rate_hz}",
-           --on-setpoint-loss, hold, --rt-priority, "80"]
+           --on-generator-loss, hold, --rt-priority, "80"]
   # The simulated vehicle in place of thruster_driver + depth_sensor (vehicle.yaml): the same
   # command interface, arming options (--arm, --arm-delay) and uuv/thruster_status.
   - name: plant_simulator            # no restart: it is the vehicle (a restart resets its depth)

@@ -5,14 +5,13 @@
 
 #include <chrono>
 #include <cstdint>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <map>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include "uuv/dds/participant.hpp"
 #include "uuv/dds/topics.hpp"
@@ -37,12 +36,12 @@ struct Common {
 };
 
 struct RecordOptions {
-  std::string output;       ///< file; empty: <output_dir>/uuv_<vehicle>_<UTC time>.mcap
-  std::string output_dir;   ///< empty: current directory
+  std::string output;      ///< file; empty: <output_dir>/uuv_<vehicle>_<UTC time>.mcap
+  std::string output_dir;  ///< empty: current directory
   std::vector<std::string> topics;
   std::string compression = "zstd";
   double chunk_duration_s = 1.0;
-  double duration_s = 0;    ///< 0: until SIGINT/SIGTERM
+  double duration_s = 0;  ///< 0: until SIGINT/SIGTERM
   bool fsync = false;
   std::string report;
 };

@@ -23,7 +23,8 @@ std::string utc(std::uint64_t ns) {
   char buf[40];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
   char out[64];
-  std::snprintf(out, sizeof out, "%s.%09" PRIu64 "Z", buf, static_cast<std::uint64_t>(ns % 1'000'000'000ULL));
+  std::snprintf(out, sizeof out, "%s.%09" PRIu64 "Z", buf,
+                static_cast<std::uint64_t>(ns % 1'000'000'000ULL));
   return out;
 }
 
@@ -94,8 +95,9 @@ int info(const std::string& file) {
   if (r.used_summary()) {
     std::printf("index:       indexed (summary with %zu chunk indexes)\n", r.chunks().size());
   } else {
-    std::printf("index:       scanned (no valid summary%s%s%s)\n", r.truncated() ? ": file truncated" : "",
-                r.scan_stop_reason().empty() ? "" : ", ", r.scan_stop_reason().c_str());
+    std::printf("index:       scanned (no valid summary%s%s%s)\n",
+                r.truncated() ? ": file truncated" : "", r.scan_stop_reason().empty() ? "" : ", ",
+                r.scan_stop_reason().c_str());
   }
   std::printf("compression: %s (%zu chunks)\n", comp.c_str(), r.chunks().size());
   std::printf("messages:    %" PRIu64 "\n", total);
@@ -108,14 +110,16 @@ int info(const std::string& file) {
   for (const auto& [id, ch] : r.channels()) {
     const auto& s = st[id];
     const mcap::Schema* sc = r.schema(ch.schema_id);
-    const auto cls = ch.metadata.count("qos_class") ? ch.metadata.at("qos_class") : std::string("?");
+    const auto cls =
+        ch.metadata.count("qos_class") ? ch.metadata.at("qos_class") : std::string("?");
     const double span = 1e-9 * static_cast<double>(s.last - s.first);
     const double rate = (s.count > 1 && span > 0) ? static_cast<double>(s.count - 1) / span : 0.0;
     std::printf("  %-22s %-26s %8" PRIu64 " msgs %9.2f Hz  qos %-17s", ch.topic.c_str(),
                 sc ? sc->name.c_str() : "(no schema)", s.count, rate, cls.c_str());
     if (s.deadline > 0)
-      std::printf(" deadline %.1f ms, gaps > deadline: %" PRIu64 " (max gap %.1f ms)\n", 1e-6 * static_cast<double>(s.deadline),
-                  s.gaps, 1e-6 * static_cast<double>(s.max_gap));
+      std::printf(" deadline %.1f ms, gaps > deadline: %" PRIu64 " (max gap %.1f ms)\n",
+                  1e-6 * static_cast<double>(s.deadline), s.gaps,
+                  1e-6 * static_cast<double>(s.max_gap));
     else
       std::printf(" no deadline (max gap %.1f ms)\n", 1e-6 * static_cast<double>(s.max_gap));
   }
@@ -137,7 +141,8 @@ int export_csv(const ExportOptions& o) {
   for (const auto& [id, ch] : r.channels())
     if (ch.topic == o.topic) ids.insert(id);
   if (ids.empty()) {
-    std::fprintf(stderr, "uuv_bag export: topic '%s' is not in %s (topics:", o.topic.c_str(), o.file.c_str());
+    std::fprintf(stderr, "uuv_bag export: topic '%s' is not in %s (topics:", o.topic.c_str(),
+                 o.file.c_str());
     for (const auto& [id, ch] : r.channels()) std::fprintf(stderr, " %s", ch.topic.c_str());
     std::fprintf(stderr, ")\n");
     return 2;
@@ -148,7 +153,8 @@ int export_csv(const ExportOptions& o) {
     const mcap::Channel& ch = r.channels().at(id);
     const mcap::Schema* sc = r.schema(ch.schema_id);
     if (sc == nullptr || sc->encoding != "omgidl" || ch.message_encoding != "cdr") {
-      std::fprintf(stderr, "uuv_bag export: channel %u (%s) is not cdr + omgidl\n", id, ch.topic.c_str());
+      std::fprintf(stderr, "uuv_bag export: channel %u (%s) is not cdr + omgidl\n", id,
+                   ch.topic.c_str());
       return 1;
     }
     std::string err;
@@ -170,7 +176,8 @@ int export_csv(const ExportOptions& o) {
     if (ids.count(m.channel_id) == 0 || m.schema == nullptr) return true;
     const auto res = mcap::cdr::decode(types[m.schema->id], m.schema->name, m.data, m.size);
     if (!res.ok) {
-      if (bad++ == 0) std::fprintf(stderr, "uuv_bag export: undecodable message: %s\n", res.error.c_str());
+      if (bad++ == 0)
+        std::fprintf(stderr, "uuv_bag export: undecodable message: %s\n", res.error.c_str());
       return true;
     }
     if (columns.empty()) {
@@ -206,14 +213,17 @@ int export_csv(const ExportOptions& o) {
 
 int recover(const std::string& in, const std::string& out) {
   const auto res = mcap::recover(in, out);
-  for (const auto& w : res.warnings) std::fprintf(stderr, "uuv_bag recover: warning: %s\n", w.c_str());
+  for (const auto& w : res.warnings)
+    std::fprintf(stderr, "uuv_bag recover: warning: %s\n", w.c_str());
   if (!res.ok) {
     std::fprintf(stderr, "uuv_bag recover: %s\n", res.error.c_str());
     return 1;
   }
-  std::printf("recovered %" PRIu64 " messages from %" PRIu64 " readable chunks of %s%s into %s (indexed)\n",
-              res.messages, res.chunks_read, in.c_str(),
-              res.input_truncated ? " (truncated)" : (res.input_had_summary ? " (had a summary)" : ""), out.c_str());
+  std::printf(
+      "recovered %" PRIu64 " messages from %" PRIu64 " readable chunks of %s%s into %s (indexed)\n",
+      res.messages, res.chunks_read, in.c_str(),
+      res.input_truncated ? " (truncated)" : (res.input_had_summary ? " (had a summary)" : ""),
+      out.c_str());
   return 0;
 }
 

@@ -11,10 +11,10 @@
 // common: --domain N --vehicle-id ID --vehicle FILE --profiles FILE --clock realtime|lockstep
 //         --rate HZ --deadline-periods P --log-level L (as every service of the stack).
 // Exit codes: 0 ok, 1 runtime failure, 2 bad command line.
-#include <CLI/CLI.hpp>
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 
@@ -31,11 +31,14 @@ void add_common(CLI::App* app, uuv::bag::Common& c, bool play = false) {
                   "only this vehicle id (default: every vehicle on the domain)");
   app->add_option("--vehicle", c.vehicle_file, "vehicle YAML file (accepted for symmetry, unused)")
       ->check(CLI::ExistingFile);
-  app->add_option("--profiles", c.profiles_file, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
-  app->add_option("--clock", c.clock, "realtime | lockstep (lockstep: periodic topics use periodic_lockstep)")
+  app->add_option("--profiles", c.profiles_file, "Fast DDS XML profiles file")
+      ->check(CLI::ExistingFile);
+  app->add_option("--clock", c.clock,
+                  "realtime | lockstep (lockstep: periodic topics use periodic_lockstep)")
       ->check(CLI::IsMember({"realtime", "lockstep"}));
   // play: --rate is the playback speed, the control rate is --control-rate.
-  app->add_option(play ? "--control-rate" : "--rate", c.rate_hz, "control rate [Hz] (deadline of the periodic topics)")
+  app->add_option(play ? "--control-rate" : "--rate", c.rate_hz,
+                  "control rate [Hz] (deadline of the periodic topics)")
       ->check(CLI::Range(0.1, 10000.0));
   app->add_option("--deadline-periods", c.deadline_periods, "periodic deadline in control periods")
       ->check(CLI::Range(1.0, 100.0));
@@ -53,18 +56,24 @@ int main(int argc, char** argv) {
 
   RecordOptions ro;
   CLI::App* rec = app.add_subcommand("record", "record the stack's topics to an indexed MCAP file");
-  rec->add_option("-o,--output", ro.output, "output file (default: --output-dir/uuv_<vehicle>_<UTC>.mcap)");
-  rec->add_option("--output-dir", ro.output_dir,
-                  "directory for a time-stamped file name (created; also updates latest.mcap there)");
+  rec->add_option("-o,--output", ro.output,
+                  "output file (default: --output-dir/uuv_<vehicle>_<UTC>.mcap)");
+  rec->add_option(
+      "--output-dir", ro.output_dir,
+      "directory for a time-stamped file name (created; also updates latest.mcap there)");
   rec->add_option("--topics", ro.topics, "topics to record (default: every topic of topics.hpp)");
-  rec->add_option("--compression", ro.compression, "chunk compression")->check(CLI::IsMember({"zstd", "none"}));
-  rec->add_option("--chunk-duration", ro.chunk_duration_s,
-                  "close a chunk once it is this old, even when idle [s] (bounds the loss of a kill -9)")
+  rec->add_option("--compression", ro.compression, "chunk compression")
+      ->check(CLI::IsMember({"zstd", "none"}));
+  rec->add_option(
+         "--chunk-duration", ro.chunk_duration_s,
+         "close a chunk once it is this old, even when idle [s] (bounds the loss of a kill -9)")
       ->check(CLI::Range(0.01, 3600.0));
-  rec->add_option("--duration", ro.duration_s, "stop after this many seconds (default: until SIGINT/SIGTERM)")
+  rec->add_option("--duration", ro.duration_s,
+                  "stop after this many seconds (default: until SIGINT/SIGTERM)")
       ->check(CLI::Range(0.0, 1e7));
   rec->add_flag("--fsync", ro.fsync, "fsync() after every chunk");
-  rec->add_option("--report", ro.report, "JSON report written at exit (messages, bytes, rates, cpu_s, rss_bytes)");
+  rec->add_option("--report", ro.report,
+                  "JSON report written at exit (messages, bytes, rates, cpu_s, rss_bytes)");
   add_common(rec, common);
 
   PlayOptions po;
@@ -76,15 +85,19 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1e7));
   pl->add_flag("--loop", po.loop, "play again and again until SIGINT/SIGTERM");
   pl->add_option("--topics", po.topics, "topics to play (default: every recorded topic)");
-  pl->add_option("--wait-match", po.wait_match_s, "wait up to S seconds for subscribers before playing")
+  pl->add_option("--wait-match", po.wait_match_s,
+                 "wait up to S seconds for subscribers before playing")
       ->check(CLI::Range(0.0, 3600.0));
-  pl->add_flag("--lockstep", po.lockstep,
-               "exact replay into a controller started alone (--clock lockstep): for each recorded "
-               "ThrustCommand, its setpoints (acknowledged), then its state, then wait for the answer");
+  pl->add_flag(
+      "--lockstep", po.lockstep,
+      "exact replay into a controller started alone (--clock lockstep): for each recorded "
+      "ThrustCommand, its setpoints (acknowledged), then its state, then wait for the answer");
   pl->add_option("--step-timeout", po.step_timeout_s,
-                 "--lockstep: wait for each command at most S seconds (more than the controller's --step-timeout)")
+                 "--lockstep: wait for each command at most S seconds (more than the controller's "
+                 "--step-timeout)")
       ->check(CLI::Range(0.001, 3600.0));
-  pl->add_option("--commands-csv", po.commands_csv, "--lockstep: write the received ThrustCommands here");
+  pl->add_option("--commands-csv", po.commands_csv,
+                 "--lockstep: write the received ThrustCommands here");
   add_common(pl, common, true);
 
   std::string info_file;
@@ -98,7 +111,8 @@ int main(int argc, char** argv) {
   ex->add_option("--csv", eo.csv, "output CSV file ('-' = stdout)")->required();
 
   std::string rin, rout;
-  CLI::App* rc = app.add_subcommand("recover", "rewrite the readable part of a (truncated) file, indexed");
+  CLI::App* rc =
+      app.add_subcommand("recover", "rewrite the readable part of a (truncated) file, indexed");
   rc->add_option("in", rin, "input MCAP file")->required()->check(CLI::ExistingFile);
   rc->add_option("out", rout, "output MCAP file")->required();
 
@@ -109,8 +123,9 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   // The default profiles file lives beside the executable (<exe_dir>/../share/uuv).
-  if (std::string why; (rec->parsed() || pl->parsed()) &&
-                       !uuv::config::resolve_default(common.profiles_file, "dds/profiles.xml", "--profiles", why)) {
+  if (std::string why;
+      (rec->parsed() || pl->parsed()) &&
+      !uuv::config::resolve_default(common.profiles_file, "dds/profiles.xml", "--profiles", why)) {
     std::fprintf(stderr, "uuv_bag: %s\n", why.c_str());
     return 2;
   }
@@ -124,15 +139,16 @@ int main(int argc, char** argv) {
   }
   if ((rec->parsed() || pl->parsed()) && !common.vehicle_id.empty() &&
       !uuv::dds::is_valid_vehicle_id(common.vehicle_id)) {
-    std::fprintf(stderr, "uuv_bag: --vehicle-id '%s' must be 1..%zu characters\n", common.vehicle_id.c_str(),
-                 uuv::dds::kMaxVehicleIdLength);
+    std::fprintf(stderr, "uuv_bag: --vehicle-id '%s' must be 1..%zu characters\n",
+                 common.vehicle_id.c_str(), uuv::dds::kMaxVehicleIdLength);
     return 2;
   }
   for (const auto* list : {&ro.topics, &po.topics}) {
     for (const auto& t : *list) {
       if (!with_topic(t, [](auto) {})) {
         std::fprintf(stderr, "uuv_bag: unknown topic '%s' (known:", t.c_str());
-        for (const auto& ti : uuv::dds::kAllTopics) std::fprintf(stderr, " %s", std::string(ti.name).c_str());
+        for (const auto& ti : uuv::dds::kAllTopics)
+          std::fprintf(stderr, " %s", std::string(ti.name).c_str());
         std::fprintf(stderr, ")\n");
         return 2;
       }

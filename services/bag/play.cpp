@@ -22,12 +22,6 @@
 //     4. wait for the controller's command answering s, bounded by --step-timeout.
 // Commands answering no state (state_seq 0: FAILSAFE_NO_STATE) are not replayed. A realtime
 // recording carries no watermark (0): it cannot be replayed in lockstep (an error).
-#include <fastdds/dds/publisher/DataWriter.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <algorithm>
@@ -35,6 +29,12 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -76,8 +76,8 @@ class WriterBase {
   bool wait_acked(double timeout_s) {
     const auto ns = static_cast<std::int64_t>(timeout_s * 1e9);
     return writer_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
-               static_cast<std::int32_t>(ns / 1'000'000'000), static_cast<std::uint32_t>(ns % 1'000'000'000))) ==
-           ReturnCode::RETCODE_OK;
+               static_cast<std::int32_t>(ns / 1'000'000'000),
+               static_cast<std::uint32_t>(ns % 1'000'000'000))) == ReturnCode::RETCODE_OK;
   }
   int matched() const {
     fdds::PublicationMatchedStatus s;
@@ -100,7 +100,8 @@ class Writer final : public WriterBase {
     const std::string profile = dds::profile_name(cls, dds::Role::kWriter);
     fdds::DataWriterQos q;
     if (core_->publisher()->get_datawriter_qos_from_profile(profile, q) != ReturnCode::RETCODE_OK)
-      throw std::runtime_error("uuv_bag: no writer profile '" + profile + "' in " + p.profiles_file());
+      throw std::runtime_error("uuv_bag: no writer profile '" + profile + "' in " +
+                               p.profiles_file());
     core_->adjust_writer_qos(Traits::kName, q);  // EXCLUSIVE ownership (participant.hpp)
     // Deadline offered like the stack's own writers (offered <= requested of every reader).
     if (cls == dds::QosClass::kPeriodic) q.deadline().period = dds::to_duration(c.deadline());
@@ -117,8 +118,10 @@ class Writer final : public WriterBase {
     }
     // Fast repair of a sample a reliable reader missed (--lockstep waits for every answer).
     q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 5'000'000);
-    writer_ = core_->publisher()->create_datawriter(core_->topic<T>(), q, nullptr, fdds::StatusMask::none());
-    if (writer_ == nullptr) throw std::runtime_error("uuv_bag: cannot create the DataWriter of " + topic);
+    writer_ = core_->publisher()->create_datawriter(core_->topic<T>(), q, nullptr,
+                                                    fdds::StatusMask::none());
+    if (writer_ == nullptr)
+      throw std::runtime_error("uuv_bag: cannot create the DataWriter of " + topic);
   }
   ~Writer() override { core_->publisher()->delete_datawriter(writer_); }
   bool write(const std::uint8_t* data, std::size_t size) override {
@@ -137,10 +140,12 @@ class Writer final : public WriterBase {
   T sample_;
 };
 
-std::unique_ptr<WriterBase> make_writer(dds::Participant& p, const std::string& topic, dds::QosClass cls,
-                                        const Common& c) {
+std::unique_ptr<WriterBase> make_writer(dds::Participant& p, const std::string& topic,
+                                        dds::QosClass cls, const Common& c) {
   std::unique_ptr<WriterBase> w;
-  with_topic(topic, [&](auto tag) { w = std::make_unique<Writer<typename decltype(tag)::type>>(p, cls, c); });
+  with_topic(topic, [&](auto tag) {
+    w = std::make_unique<Writer<typename decltype(tag)::type>>(p, cls, c);
+  });
   return w;
 }
 
@@ -167,8 +172,10 @@ bool sleep_until(Clock::time_point t) {
   }
 }
 
-bool wait_matched(const std::vector<WriterBase*>& ws, double timeout_s, const std::function<bool()>& extra = {}) {
-  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeout_s));
+bool wait_matched(const std::vector<WriterBase*>& ws, double timeout_s,
+                  const std::function<bool()>& extra = {}) {
+  const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                      std::chrono::duration<double>(timeout_s));
   for (;;) {
     bool all = !extra || extra();
     for (auto* w : ws) all = all && w->matched() > 0;
@@ -207,20 +214,24 @@ int play_realtime(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   for (auto& [t, w] : by_topic) ws.push_back(w.get());
   if (!wait_matched(ws, o.wait_match_s))
     for (auto* w : ws)
-      if (w->matched() == 0) spdlog::warn("{}: no subscriber after {:g} s, playing anyway", w->topic, o.wait_match_s);
+      if (w->matched() == 0)
+        spdlog::warn("{}: no subscriber after {:g} s, playing anyway", w->topic, o.wait_match_s);
 
   std::vector<mcap::Message> msgs = r.read_all(mcap::ReadOrder::LogTime);
   if (msgs.empty() && !r.error().empty()) {
     spdlog::error("{}: {}", o.file, r.error());
     return 1;
   }
-  msgs.erase(std::remove_if(msgs.begin(), msgs.end(), [&](const mcap::Message& m) { return by_channel.count(m.channel_id) == 0; }),
-             msgs.end());
+  msgs.erase(
+      std::remove_if(msgs.begin(), msgs.end(),
+                     [&](const mcap::Message& m) { return by_channel.count(m.channel_id) == 0; }),
+      msgs.end());
   if (msgs.empty()) {
     spdlog::error("no messages of the selected topics in {}", o.file);
     return 1;
   }
-  const std::uint64_t start = msgs.front().log_time + static_cast<std::uint64_t>(o.start_offset_s * 1e9);
+  const std::uint64_t start =
+      msgs.front().log_time + static_cast<std::uint64_t>(o.start_offset_s * 1e9);
   std::uint64_t loops = 0;
   do {
     const auto wall0 = Clock::now();
@@ -250,7 +261,8 @@ class CommandReader final : public fdds::DataReaderListener {
  public:
   CommandReader(dds::Participant& p, Wakeup& w) : core_(p.core()), wake_(w) {
     fdds::DataReaderQos q;
-    const std::string profile = dds::profile_name(dds::QosClass::kPeriodicLockstep, dds::Role::kReader);
+    const std::string profile =
+        dds::profile_name(dds::QosClass::kPeriodicLockstep, dds::Role::kReader);
     if (core_->subscriber()->get_datareader_qos_from_profile(profile, q) != ReturnCode::RETCODE_OK)
       throw std::runtime_error("uuv_bag: no reader profile " + profile);
     q.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
@@ -259,10 +271,12 @@ class CommandReader final : public fdds::DataReaderListener {
     q.resource_limits().max_samples = 32 * 20000;
     q.resource_limits().allocated_samples = 256;
     q.deadline().period = eprosima::fastrtps::c_TimeInfinite;
-    dds::detail::ParticipantCore::adjust_reader_qos(dds::TopicTraits<msg::ThrustCommand>::kName, q);  // EXCLUSIVE, as the controller's writer
+    dds::detail::ParticipantCore::adjust_reader_qos(dds::TopicTraits<msg::ThrustCommand>::kName,
+                                                    q);  // EXCLUSIVE, as the controller's writer
     reader_ = core_->subscriber()->create_datareader(core_->topic<msg::ThrustCommand>(), q, this,
                                                      fdds::StatusMask::data_available());
-    if (reader_ == nullptr) throw std::runtime_error("uuv_bag: cannot create the ThrustCommand reader");
+    if (reader_ == nullptr)
+      throw std::runtime_error("uuv_bag: cannot create the ThrustCommand reader");
   }
   ~CommandReader() override {
     reader_->set_listener(nullptr);
@@ -295,7 +309,8 @@ class CommandReader final : public fdds::DataReaderListener {
 };
 
 const char* mode_name(msg::ControllerMode m) {
-  static const char* names[] = {"IDLE", "TRACKING", "HOLD", "FAILSAFE_NO_STATE", "FAILSAFE_NO_SETPOINT"};
+  static const char* names[] = {"IDLE", "TRACKING", "HOLD", "FAILSAFE_NO_STATE",
+                                "FAILSAFE_NO_SETPOINT"};
   const auto i = static_cast<std::size_t>(m);
   return i < 5 ? names[i] : "?";
 }
@@ -335,8 +350,8 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
     spdlog::error("{}: {}", o.file, r.error());
     return 1;
   }
-  const std::uint64_t start =
-      (msgs.empty() ? 0 : msgs.front().log_time) + static_cast<std::uint64_t>(o.start_offset_s * 1e9);
+  const std::uint64_t start = (msgs.empty() ? 0 : msgs.front().log_time) +
+                              static_cast<std::uint64_t>(o.start_offset_s * 1e9);
 
   // The vehicle: --vehicle-id, else the only one whose states were recorded.
   Decoder<msg::VehicleState> st_dec;
@@ -349,9 +364,11 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   if (vehicle.empty()) {
     std::set<std::string> ids;
     for (const auto& m : msgs)
-      if (st_ch.count(m.channel_id) && st_dec.decode(m.data.data(), m.data.size(), st)) ids.insert(st.vehicle_id().to_string());
+      if (st_ch.count(m.channel_id) && st_dec.decode(m.data.data(), m.data.size(), st))
+        ids.insert(st.vehicle_id().to_string());
     if (ids.size() > 1) {
-      spdlog::error("{} holds states of {} vehicles: choose one with --vehicle-id", o.file, ids.size());
+      spdlog::error("{} holds states of {} vehicles: choose one with --vehicle-id", o.file,
+                    ids.size());
       return 1;
     }
     if (!ids.empty()) vehicle = *ids.begin();
@@ -387,20 +404,25 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
       }
     }
   }
-  if (undecodable) spdlog::warn("{}: {} recorded samples could not be decoded (skipped)", o.file, undecodable);
+  if (undecodable)
+    spdlog::warn("{}: {} recorded samples could not be decoded (skipped)", o.file, undecodable);
   std::stable_sort(answers.begin(), answers.end(), [](const Answer& a, const Answer& b) {
     return a.publish_time != b.publish_time ? a.publish_time < b.publish_time : a.seq < b.seq;
   });
   if (answers.empty()) {
-    spdlog::error("{} has no recorded ThrustCommands answering states of '{}': nothing to reproduce", o.file, vehicle);
+    spdlog::error(
+        "{} has no recorded ThrustCommands answering states of '{}': nothing to reproduce", o.file,
+        vehicle);
     return 1;
   }
-  const bool has_watermark = std::any_of(plans_by_seq.begin(), plans_by_seq.end(),
-                                         [](const auto& p) { return p.second.final_through_ns > 0; });
+  const bool has_watermark =
+      std::any_of(plans_by_seq.begin(), plans_by_seq.end(),
+                  [](const auto& p) { return p.second.final_through_ns > 0; });
   if (!has_watermark) {
-    spdlog::error("{}: its plans carry no lockstep watermark (a realtime recording, or no uuv/depth_plan "
-                  "recorded): play --lockstep replays lockstep recordings only",
-                  o.file);
+    spdlog::error(
+        "{}: its plans carry no lockstep watermark (a realtime recording, or no uuv/depth_plan "
+        "recorded): play --lockstep replays lockstep recordings only",
+        o.file);
     return 1;
   }
   spdlog::info("replaying vehicle '{}': {} states, {} plan samples, {} recorded answers", vehicle,
@@ -412,8 +434,10 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   Wakeup wake;
   CommandReader commands(*part, wake);
   if (!wait_matched({&states, &plans}, o.wait_match_s, [&] { return commands.matched() > 0; })) {
-    spdlog::error("no controller matched within {:g} s (states {}, plans {}, commands {} matched) on domain {}",
-                  o.wait_match_s, states.matched(), plans.matched(), commands.matched(), c.domain_id);
+    spdlog::error(
+        "no controller matched within {:g} s (states {}, plans {}, commands {} matched) on domain "
+        "{}",
+        o.wait_match_s, states.matched(), plans.matched(), commands.matched(), c.domain_id);
     return 1;
   }
 
@@ -434,14 +458,15 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   auto wait_for = [&](std::uint64_t seq) {
     const std::uint64_t need = ++expected_per_seq[seq];
     ++expected_total;
-    const auto end =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.step_timeout_s));
+    const auto end = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(o.step_timeout_s));
     for (;;) {
       absorb();
       if (got_per_seq[seq] >= need) return true;
       if (dds::shutdown_requested()) return false;
       if (Clock::now() >= end) {
-        if (timeouts++ < 5) spdlog::warn("no ThrustCommand for state seq {} within {:g} s", seq, o.step_timeout_s);
+        if (timeouts++ < 5)
+          spdlog::warn("no ThrustCommand for state seq {} within {:g} s", seq, o.step_timeout_s);
         return false;
       }
       std::unique_lock<std::mutex> lock(wake.mu);
@@ -454,7 +479,8 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
   auto write_plan = [&](const mcap::Message& m) {
     plans.write(m.data.data(), m.data.size());
     if (!plans.wait_acked(o.step_timeout_s) && ack_timeouts++ < 5)
-      spdlog::warn("a plan sample was not acknowledged by the controller within {:g} s", o.step_timeout_s);
+      spdlog::warn("a plan sample was not acknowledged by the controller within {:g} s",
+                   o.step_timeout_s);
   };
 
   const auto t0 = Clock::now();
@@ -469,7 +495,8 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
     }
     const auto st_it = states_by_seq.find(a.state_seq);
     if (st_it == states_by_seq.end()) {  // the recorder missed it: this answer cannot be replayed
-      if (missing_states++ < 5) spdlog::warn("state seq {} is answered in the recording but not recorded", a.state_seq);
+      if (missing_states++ < 5)
+        spdlog::warn("state seq {} is answered in the recording but not recorded", a.state_seq);
       continue;
     }
     while (written_through_ns < a.state_stamp_ns && next_plan != plans_by_seq.end()) {
@@ -491,21 +518,27 @@ int play_lockstep(const Common& c, const PlayOptions& o, mcap::Reader& r) {
       spdlog::error("cannot write {}", o.commands_csv);
       return 1;
     }
-    std::fprintf(f, "vehicle_id,stamp_ns,seq,heave_force_n,mode,s_mps,state_seq,state_step_k,state_stamp_ns,setpoint_seq\n");
+    std::fprintf(f,
+                 "vehicle_id,stamp_ns,seq,heave_force_n,mode,s_mps,state_seq,state_step_k,state_"
+                 "stamp_ns,setpoint_seq\n");
     for (const auto& k : got)
-      std::fprintf(f, "%s,%" PRId64 ",%" PRIu64 ",%.17g,%s,%.17g,%" PRIu64 ",%" PRIu64 ",%" PRId64 ",%" PRIu64 "\n",
-                   k.vehicle_id().c_str(), k.stamp_ns(), k.seq(), k.heave_force_n(), mode_name(k.mode()), k.s_mps(),
-                   k.state_seq(), k.state_step_k(), k.state_stamp_ns(), k.setpoint_seq());
+      std::fprintf(f,
+                   "%s,%" PRId64 ",%" PRIu64 ",%.17g,%s,%.17g,%" PRIu64 ",%" PRIu64 ",%" PRId64
+                   ",%" PRIu64 "\n",
+                   k.vehicle_id().c_str(), k.stamp_ns(), k.seq(), k.heave_force_n(),
+                   mode_name(k.mode()), k.s_mps(), k.state_seq(), k.state_step_k(),
+                   k.state_stamp_ns(), k.setpoint_seq());
     std::fclose(f);
   }
   std::uint64_t answered = 0;
   for (const auto& k : got) answered += k.state_seq() != 0;
   std::printf("play --lockstep: %" PRIu64 " states written, %" PRIu64 " plan samples, %" PRIu64
-              " answers received for %" PRIu64 " expected (%zu commands in all), %" PRIu64 " timeouts, %" PRIu64
-              " unacknowledged plan samples, %" PRIu64 " recorded answers without their state, %" PRIu64
+              " answers received for %" PRIu64 " expected (%zu commands in all), %" PRIu64
+              " timeouts, %" PRIu64 " unacknowledged plan samples, %" PRIu64
+              " recorded answers without their state, %" PRIu64
               " answering states after the last recorded one, %.2f s\n",
-              states_written, plans.written, answered, expected_total, got.size(), timeouts, ack_timeouts,
-              missing_states, after_end, secs);
+              states_written, plans.written, answered, expected_total, got.size(), timeouts,
+              ack_timeouts, missing_states, after_end, secs);
   return timeouts == 0 && missing_states == 0 ? 0 : 3;
 }
 

@@ -13,12 +13,6 @@
 // the chunk duration; see the recording thread) and closes the open chunk once it is
 // --chunk-duration old (also when idle), so a kill -9 loses at most that chunk and the
 // hold-back.
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/rtps/common/SerializedPayload.h>
 #include <fastdds/rtps/transport/SocketTransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
@@ -28,10 +22,16 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
-#include <cstring>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -102,7 +102,8 @@ std::string bag_participant_profile(const std::string& profiles_file) {
   const auto& d = q.wire_protocol().builtin.discovery_config;
   auto dur = [](const eprosima::fastrtps::Duration_t& t) {
     if (t == eprosima::fastrtps::c_TimeInfinite) return std::string("<sec>DURATION_INFINITY</sec>");
-    return "<sec>" + std::to_string(t.seconds) + "</sec><nanosec>" + std::to_string(t.nanosec) + "</nanosec>";
+    return "<sec>" + std::to_string(t.seconds) + "</sec><nanosec>" + std::to_string(t.nanosec) +
+           "</nanosec>";
   };
   std::ostringstream x;
   x << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>"
@@ -117,13 +118,14 @@ std::string bag_participant_profile(const std::string& profiles_file) {
     << "<builtin><discovery_config><leaseDuration>" << dur(d.leaseDuration) << "</leaseDuration>"
     << "<leaseAnnouncement>" << dur(d.leaseDuration_announcementperiod) << "</leaseAnnouncement>"
     << "</discovery_config></builtin>"
-    << "<userTransports><transport_id>uuv_bag_udp</transport_id><transport_id>uuv_bag_shm</transport_id>"
+    << "<userTransports><transport_id>uuv_bag_udp</transport_id><transport_id>uuv_bag_shm</"
+       "transport_id>"
     << "</userTransports><useBuiltinTransports>false</useBuiltinTransports>"
     << "</rtps></participant></profiles></dds>";
   const std::string xml = x.str();
   if (factory->load_XML_profiles_string(xml.c_str(), xml.size()) != ReturnCode::RETCODE_OK) {
-    spdlog::warn("uuv_bag: cannot register the participant profile {}: using {}", kBagParticipantProfile,
-                 stack_profile);
+    spdlog::warn("uuv_bag: cannot register the participant profile {}: using {}",
+                 kBagParticipantProfile, stack_profile);
     return stack_profile;
   }
   return kBagParticipantProfile;
@@ -146,8 +148,8 @@ dds::QosClass effective_class(dds::QosClass topic_class, bool lockstep) {
 }
 
 std::optional<dds::QosClass> class_from_name(const std::string& name) {
-  for (auto c : {dds::QosClass::kPeriodic, dds::QosClass::kPeriodicLockstep, dds::QosClass::kCommandState,
-                 dds::QosClass::kStatus, dds::QosClass::kPlan}) {
+  for (auto c : {dds::QosClass::kPeriodic, dds::QosClass::kPeriodicLockstep,
+                 dds::QosClass::kCommandState, dds::QosClass::kStatus, dds::QosClass::kPlan}) {
     if (dds::qos_class_name(c) == name) return c;
   }
   return std::nullopt;
@@ -155,7 +157,8 @@ std::optional<dds::QosClass> class_from_name(const std::string& name) {
 
 std::int64_t duration_ns(const eprosima::fastrtps::Duration_t& d) {
   if (d == eprosima::fastrtps::c_TimeInfinite) return 0;
-  return static_cast<std::int64_t>(d.seconds) * 1'000'000'000 + static_cast<std::int64_t>(d.nanosec);
+  return static_cast<std::int64_t>(d.seconds) * 1'000'000'000 +
+         static_cast<std::int64_t>(d.nanosec);
 }
 
 std::string qos_yaml(bool reliable, bool transient_local, bool keyed, std::int64_t deadline_ns) {
@@ -201,7 +204,8 @@ struct Rec {
 };
 
 std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
-  return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + static_cast<std::int64_t>(t.nanosec());
+  return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 +
+         static_cast<std::int64_t>(t.nanosec());
 }
 
 /// Stops the recording thread's wait early (shutdown).
@@ -223,9 +227,11 @@ class TopicReaderBase : public fdds::DataReaderListener {
   ~TopicReaderBase() override = default;
   virtual std::size_t take(std::vector<Rec>& out) = 0;
   /// Logged, so that a test can wait until every writer it needs recorded is matched.
-  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(fdds::DataReader*,
+                               const fdds::SubscriptionMatchedStatus& s) override {
     matched_.store(s.current_count);
-    if (s.current_count_change != 0) spdlog::info("{}: {} writer(s) matched", topic, s.current_count);
+    if (s.current_count_change != 0)
+      spdlog::info("{}: {} writer(s) matched", topic, s.current_count);
   }
   std::string topic;
   std::string type_name;
@@ -249,7 +255,8 @@ class TopicReader final : public TopicReaderBase {
     // No data_available callback: the recording thread polls (see record()).
     reader = core_->subscriber()->create_datareader(core_->topic<T>(), qos, this,
                                                     fdds::StatusMask::subscription_matched());
-    if (reader == nullptr) throw std::runtime_error("uuv_bag: cannot create the DataReader of " + topic);
+    if (reader == nullptr)
+      throw std::runtime_error("uuv_bag: cannot create the DataReader of " + topic);
   }
   ~TopicReader() override {
     reader->set_listener(nullptr);
@@ -356,8 +363,8 @@ int record(const Common& c, const RecordOptions& o) {
     const std::string dir = o.output_dir.empty() ? "." : o.output_dir;
     std::error_code ec;
     fs::create_directories(dir, ec);
-    file = (fs::path(dir) / ("uuv_" + (c.vehicle_id.empty() ? std::string("all") : c.vehicle_id) + "_" +
-                             utc_stamp() + ".mcap"))
+    file = (fs::path(dir) / ("uuv_" + (c.vehicle_id.empty() ? std::string("all") : c.vehicle_id) +
+                             "_" + utc_stamp() + ".mcap"))
                .string();
     if (!o.output_dir.empty()) {  // latest.mcap -> the newest recording (best effort)
       const fs::path link = fs::path(dir) / "latest.mcap";
@@ -391,8 +398,10 @@ int record(const Common& c, const RecordOptions& o) {
       const dds::QosClass cls = effective_class(Traits::kQos, c.lockstep());
       const std::string reader_profile = dds::profile_name(cls, dds::Role::kReader);
       fdds::DataReaderQos rq;
-      if (part->core()->subscriber()->get_datareader_qos_from_profile(reader_profile, rq) != ReturnCode::RETCODE_OK)
-        throw std::runtime_error("uuv_bag: no reader profile '" + reader_profile + "' in " + part->profiles_file());
+      if (part->core()->subscriber()->get_datareader_qos_from_profile(reader_profile, rq) !=
+          ReturnCode::RETCODE_OK)
+        throw std::runtime_error("uuv_bag: no reader profile '" + reader_profile + "' in " +
+                                 part->profiles_file());
       dds::detail::ParticipantCore::adjust_reader_qos(Traits::kName, rq);  // EXCLUSIVE ownership
       // The consumers' deadline (what a gap is measured against): realtime periodic =
       // deadline_periods x period; lockstep periodic = max(that, the profile's stall
@@ -413,7 +422,8 @@ int record(const Common& c, const RecordOptions& o) {
 
       const std::string type_name(Traits::kTypeName);
       if (schema_ids.count(type_name) == 0) {
-        const std::string idl = mcap::idl::self_contained_idl(config::data_dir() + "/idl", short_type_name(type_name) + ".idl");
+        const std::string idl = mcap::idl::self_contained_idl(config::data_dir() + "/idl",
+                                                              short_type_name(type_name) + ".idl");
         schema_ids[type_name] = writer->add_schema(type_name, "omgidl", idl);
       }
       std::map<std::string, std::string> meta;
@@ -429,8 +439,9 @@ int record(const Common& c, const RecordOptions& o) {
       readers.push_back(std::move(r));
     });
   }
-  spdlog::info("recording {} topic(s) on domain {} ({} clock, {} vehicle(s)) to {}", readers.size(), c.domain_id,
-               c.clock, c.vehicle_id.empty() ? std::string("all") : c.vehicle_id, file);
+  spdlog::info("recording {} topic(s) on domain {} ({} clock, {} vehicle(s)) to {}", readers.size(),
+               c.domain_id, c.clock, c.vehicle_id.empty() ? std::string("all") : c.vehicle_id,
+               file);
 
   // ---- recording thread ----
   // Every `tick` it takes what every reader has and merges it by reception time. A sample
@@ -454,8 +465,10 @@ int record(const Common& c, const RecordOptions& o) {
     synced_bytes = writer->bytes_written();
     synced_messages = writer->messages_in_closed_chunks();  // not st.messages: see there
   };
-  const auto chunk_age = std::chrono::nanoseconds(static_cast<std::int64_t>(o.chunk_duration_s * 1e9));
-  const auto tick = std::min<std::chrono::nanoseconds>(chunk_age / 4, std::chrono::milliseconds(10));
+  const auto chunk_age =
+      std::chrono::nanoseconds(static_cast<std::int64_t>(o.chunk_duration_s * 1e9));
+  const auto tick =
+      std::min<std::chrono::nanoseconds>(chunk_age / 4, std::chrono::milliseconds(10));
   const std::int64_t holdback_ns = std::min<std::int64_t>(chunk_age.count() / 2, 50'000'000);
   const auto t_start = std::chrono::steady_clock::now();
   std::thread worker([&] {
@@ -522,7 +535,8 @@ int record(const Common& c, const RecordOptions& o) {
   });
 
   if (o.duration_s > 0) {
-    dds::wait_for_shutdown(std::chrono::milliseconds(static_cast<std::int64_t>(o.duration_s * 1e3)));
+    dds::wait_for_shutdown(
+        std::chrono::milliseconds(static_cast<std::int64_t>(o.duration_s * 1e3)));
   } else {
     dds::wait_for_shutdown();
   }
@@ -533,8 +547,9 @@ int record(const Common& c, const RecordOptions& o) {
     st.counts.emplace_back(r->topic, r->count);
     st.serialize_failures += r->serialize_failures;
     fdds::SampleLostStatus s;
-    const std::uint64_t lost =
-        r->reader->get_sample_lost_status(s) == ReturnCode::RETCODE_OK ? static_cast<std::uint64_t>(s.total_count) : 0;
+    const std::uint64_t lost = r->reader->get_sample_lost_status(s) == ReturnCode::RETCODE_OK
+                                   ? static_cast<std::uint64_t>(s.total_count)
+                                   : 0;
     st.lost += lost;
     st.lost_per_topic.emplace_back(r->topic, lost);
   }
@@ -552,10 +567,13 @@ int record(const Common& c, const RecordOptions& o) {
     const bool cut = ::truncate(file.c_str(), static_cast<off_t>(synced_bytes)) == 0;
     const bool enospc = failure.find(std::strerror(ENOSPC)) != std::string::npos;
     spdlog::error("recording STOPPED{}: {}", enospc ? " (disk full)" : "", failure);
-    spdlog::error("{}: {} messages in {} complete chunks ({} bytes) kept{}; it reads to its last complete chunk, "
-                  "`uuv_bag recover {} OUT.mcap` writes an indexed copy",
-                  file, synced_messages, synced_chunks, synced_bytes,
-                  cut ? "" : fmt::format(" (could not cut the partial tail: {})", std::strerror(errno)), file);
+    spdlog::error(
+        "{}: {} messages in {} complete chunks ({} bytes) kept{}; it reads to its last complete "
+        "chunk, "
+        "`uuv_bag recover {} OUT.mcap` writes an indexed copy",
+        file, synced_messages, synced_chunks, synced_bytes,
+        cut ? "" : fmt::format(" (could not cut the partial tail: {})", std::strerror(errno)),
+        file);
     st.bytes = synced_bytes;
     st.messages = synced_messages;
     st.error = failure;
@@ -566,9 +584,10 @@ int record(const Common& c, const RecordOptions& o) {
   writer->close();
   st.bytes = writer->bytes_written();
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  spdlog::info("recorded {} messages in {} chunks, {} bytes, {:.1f} s to {}{}", st.messages, writer->chunk_count(),
-               st.bytes, st.seconds, file,
-               st.lost ? fmt::format(" ({} samples reported lost by DDS)", st.lost) : std::string());
+  spdlog::info(
+      "recorded {} messages in {} chunks, {} bytes, {:.1f} s to {}{}", st.messages,
+      writer->chunk_count(), st.bytes, st.seconds, file,
+      st.lost ? fmt::format(" ({} samples reported lost by DDS)", st.lost) : std::string());
   write_report(o.report, o, file, st);
   return 0;
 }

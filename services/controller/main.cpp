@@ -26,6 +26,8 @@
 //    (e.g. it was stopped) publishes nothing until it answers a fresh state.
 // Each listener takes only from its own reader (Fast DDS 2.9 holds that reader's lock); one
 // mutex serialises the core; the per-state path allocates nothing.
+#include "uuv/service/main.hpp"
+
 #include <algorithm>
 #include <array>
 #include <atomic>
@@ -38,7 +40,6 @@
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/publisher.hpp"
 #include "uuv/dds/subscriber.hpp"
-#include "uuv/service/main.hpp"
 #include "uuv/service/runtime.hpp"
 
 namespace uuv {
@@ -52,9 +53,9 @@ struct Args {
   double stall_timeout_s = 120.0;
 };
 
-constexpr stack::ControlMode kModes[] = {stack::ControlMode::Idle, stack::ControlMode::Tracking,
-                                         stack::ControlMode::Hold, stack::ControlMode::FailsafeNoState,
-                                         stack::ControlMode::FailsafeNoSetpoint};
+constexpr stack::ControlMode kModes[] = {
+    stack::ControlMode::Idle, stack::ControlMode::Tracking, stack::ControlMode::Hold,
+    stack::ControlMode::FailsafeNoState, stack::ControlMode::FailsafeNoSetpoint};
 
 stack::ControllerCore::GeneratorLoss generator_loss(const Args& a) {
   if (a.on_generator_loss == "surface") return stack::ControllerCore::GeneratorLoss::Surface;
@@ -89,7 +90,8 @@ class Controller : service::ServiceBase {
 
   int run() {
     ctx_.log->info("{} clock, {:g} Hz, deadline {:.1f} ms, states answered in the {}",
-                   service::to_string(ctx_.clock), ctx_.rate_hz, 1e-6 * static_cast<double>(ctx_.deadline_ns()),
+                   service::to_string(ctx_.clock), ctx_.rate_hz,
+                   1e-6 * static_cast<double>(ctx_.deadline_ns()),
                    dispatch_ == service::Dispatch::Listener ? "DDS listener" : "main loop");
     dds::EndpointOptions plan_options;
     plan_options.on_event = [this](const dds::QosEvent& e) { on_plan_event(e); };
@@ -103,7 +105,7 @@ class Controller : service::ServiceBase {
     while (!service::stop_requested() && rc == 0) {
       const bool woken = wake_.wait(std::chrono::nanoseconds(sleep_ns()));
       if (service::stop_requested()) break;  // the peers stop too: not a lost state
-      if (woken) {  // loop dispatch (listener: never woken)
+      if (woken) {                           // loop dispatch (listener: never woken)
         on_plans();
         on_states();
       }
@@ -114,8 +116,8 @@ class Controller : service::ServiceBase {
       rc = check_stall();
     }
     std::lock_guard<std::mutex> lock(mu_);
-    ctx_.log->info("stopping: {} states, {} commands, {} plans, {} states waited for the generator", states_n_,
-                   commands_n_, plans_n_, plan_waits_);
+    ctx_.log->info("stopping: {} states, {} commands, {} plans, {} states waited for the generator",
+                   states_n_, commands_n_, plans_n_, plan_waits_);
     write_report();
     return rc;
   }
@@ -133,7 +135,8 @@ class Controller : service::ServiceBase {
   /// The plan writer's liveliness and matching (a Fast DDS thread): the generator is lost
   /// when none is alive or matched any more. Applied to the core under the mutex.
   void on_plan_event(const dds::QosEvent& e) {
-    if (e.kind != dds::QosEventKind::kMatched && e.kind != dds::QosEventKind::kLivelinessChanged) return;
+    if (e.kind != dds::QosEventKind::kMatched && e.kind != dds::QosEventKind::kLivelinessChanged)
+      return;
     if (e.kind == dds::QosEventKind::kMatched) plan_writers_matched_.store(e.current);
     if (e.kind == dds::QosEventKind::kLivelinessChanged) plan_writers_alive_.store(e.current);
     wake_.notify();
@@ -149,8 +152,9 @@ class Controller : service::ServiceBase {
     if (lost) {
       ++generator_lost_n_;
       ctx_.log->warn("trajectory generator lost (its plan writer is not alive): {}",
-                     ctl_.has_plan() ? "flying the active plan to its end, then holding its end depth"
-                                     : "no plan: idle");
+                     ctl_.has_plan()
+                         ? "flying the active plan to its end, then holding its end depth"
+                         : "no plan: idle");
     } else {
       ctx_.log->info("trajectory generator alive again");
     }
@@ -164,7 +168,8 @@ class Controller : service::ServiceBase {
       if (m.vehicle_id() != me_) continue;
       stack::PlanMessage p;
       std::string why = dds::plan_from_msg(m, p);
-      guard::Reason reason = guard::Reason::kNonFinite;  // a layout the wire cannot carry: malformed
+      guard::Reason reason =
+          guard::Reason::kNonFinite;  // a layout the wire cannot carry: malformed
       if (why.empty()) {
         if (const char* outside = guard::check_plan(envelope_, p)) {
           why = outside;
@@ -179,7 +184,8 @@ class Controller : service::ServiceBase {
       if (!why.empty()) {
         ++plans_rejected_[static_cast<std::size_t>(reason)];
         if (plan_reject_log_.should_log(reason, mono_ns()))
-          ctx_.log->warn("uuv/depth_plan: rejected plan {} (seq {}): {}", m.plan_id(), m.seq(), why);
+          ctx_.log->warn("uuv/depth_plan: rejected plan {} (seq {}): {}", m.plan_id(), m.seq(),
+                         why);
         continue;
       }
       plan_writers_seen_.store(true);
@@ -288,7 +294,8 @@ class Controller : service::ServiceBase {
     publish(ctl_.on_state_timeout(), nullptr, 0);
   }
 
-  void publish(const stack::ControllerCore::Command& c, const stack::StateSample* s, std::uint64_t setpoint_seq) {
+  void publish(const stack::ControllerCore::Command& c, const stack::StateSample* s,
+               std::uint64_t setpoint_seq) {
     const Nanos stamp = clock_.lockstep() && s != nullptr ? s->stamp_ns : clock_.now();
     dds::fill(cmd_msg_, stack::thrust_sample(c, s, stamp, ++seq_, setpoint_seq));
     if (!commands_.write(cmd_msg_)) service::write_failed(ctx_, "uuv/thrust_command");
@@ -297,11 +304,11 @@ class Controller : service::ServiceBase {
     if (last_mode_ && *last_mode_ == c.mode) return;
     const char* from = last_mode_ ? stack::to_string(*last_mode_) : "none";
     if (s != nullptr)
-      ctx_.log->info("mode {} -> {} at state k={} (t = {:.3f} s, z = {:.3f} m)", from, stack::to_string(c.mode),
-                     s->step_k, stack::to_s(s->stamp_ns), s->depth_m);
+      ctx_.log->info("mode {} -> {} at state k={} (t = {:.3f} s, z = {:.3f} m)", from,
+                     stack::to_string(c.mode), s->step_k, stack::to_s(s->stamp_ns), s->depth_m);
     else
-      ctx_.log->warn("mode {} -> {}: no vehicle state for {:.1f} ms", from, stack::to_string(c.mode),
-                     1e-6 * static_cast<double>(no_state_.deadline()));
+      ctx_.log->warn("mode {} -> {}: no vehicle state for {:.1f} ms", from,
+                     stack::to_string(c.mode), 1e-6 * static_cast<double>(no_state_.deadline()));
     last_mode_ = c.mode;
   }
 
@@ -312,7 +319,8 @@ class Controller : service::ServiceBase {
       return 0;
     }
     const auto what = fmt::format(
-        "the state of t = {:.3f} s waits for the generator's plan decisions (is a trajectory generator "
+        "the state of t = {:.3f} s waits for the generator's plan decisions (is a trajectory "
+        "generator "
         "running with --clock lockstep?)",
         stack::to_s(pending_.front().stamp_ns));
     return stall_.check_and_log(mono_ns(), *ctx_.log, what) ? 1 : 0;
@@ -344,9 +352,11 @@ class Controller : service::ServiceBase {
     rep.deadline_misses(missed_offered_ + missed_requested_);
     state_in_.report(rep);
     rep.input("uuv/depth_plan");
-    rep.rejected("uuv/depth_plan", "malformed", plans_rejected_[static_cast<std::size_t>(guard::Reason::kNonFinite)]);
+    rep.rejected("uuv/depth_plan", "malformed",
+                 plans_rejected_[static_cast<std::size_t>(guard::Reason::kNonFinite)]);
     for (const auto r : {guard::Reason::kEnvelope, guard::Reason::kFuture})
-      rep.rejected("uuv/depth_plan", guard::to_string(r), plans_rejected_[static_cast<std::size_t>(r)]);
+      rep.rejected("uuv/depth_plan", guard::to_string(r),
+                   plans_rejected_[static_cast<std::size_t>(r)]);
     rep.write(ctx_.report_file, *ctx_.log);
   }
 
@@ -367,7 +377,8 @@ class Controller : service::ServiceBase {
   std::vector<msg::VehicleState> state_buf_;
   std::vector<msg::DepthPlan> plan_buf_;
   std::vector<dds::SampleMeta> meta_;
-  std::deque<stack::StateSample> pending_;  ///< lockstep: states waiting for the generator's watermark
+  std::deque<stack::StateSample>
+      pending_;  ///< lockstep: states waiting for the generator's watermark
   Nanos waiting_since_ns_ = 0;
   msg::ThrustCommand cmd_msg_;
   msg::DepthSetpoint sp_msg_;
@@ -402,16 +413,19 @@ class Controller : service::ServiceBase {
 
 int main(int argc, char** argv) {
   uuv::Args a;
-  return uuv::service::run_service<uuv::Controller>(argc, argv, "controller", a, [&](CLI::App& app) {
-    app.add_option("--on-generator-loss,--on-setpoint-loss", a.on_generator_loss,
-                   "when the trajectory generator is lost: hold = fly the active plan to its end and hold "
-                   "its end depth, surface = neutral thrust (--on-setpoint-loss: the same option)")
+  return uuv::service::run_service<
+      uuv::Controller>(argc, argv, "controller", a, [&](CLI::App& app) {
+    app.add_option(
+           "--on-generator-loss,--on-setpoint-loss", a.on_generator_loss,
+           "when the trajectory generator is lost: hold = fly the active plan to its end and hold "
+           "its end depth, surface = neutral thrust (--on-setpoint-loss: the same option)")
         ->check(CLI::IsMember({"hold", "surface"}));
     app.add_option("--stall-warn", a.stall_warn_s,
                    "lockstep: warn every S seconds while a state waits for the generator")
         ->check(CLI::Range(0.01, 3600.0));
-    app.add_option("--stall-timeout", a.stall_timeout_s,
-                   "lockstep: exit 1 when a state waited this long for the generator [s] (0 = never)")
+    app.add_option(
+           "--stall-timeout", a.stall_timeout_s,
+           "lockstep: exit 1 when a state waited this long for the generator [s] (0 = never)")
         ->check(CLI::Range(0.0, 86400.0));
   });
 }

@@ -73,7 +73,8 @@ struct Child {
   std::chrono::steady_clock::time_point restart_at{};
 };
 
-const char* kColors[] = {"\033[36m", "\033[32m", "\033[33m", "\033[35m", "\033[34m", "\033[91m", "\033[96m"};
+const char* kColors[] = {"\033[36m", "\033[32m", "\033[33m", "\033[35m",
+                         "\033[34m", "\033[91m", "\033[96m"};
 
 std::string resolve_exec(const std::string& exec, const std::string& bin_dir) {
   if (exec.find('/') != std::string::npos) return exec;
@@ -90,9 +91,12 @@ std::string self_dir() {
 
 class Launcher {
  public:
-  Launcher(const uuv::config::LaunchSpec& spec, std::string bin_dir, double grace_s, int max_restarts,
-           double restart_delay_s)
-      : spec_(spec), bin_dir_(std::move(bin_dir)), grace_s_(grace_s), max_restarts_(max_restarts),
+  Launcher(const uuv::config::LaunchSpec& spec, std::string bin_dir, double grace_s,
+           int max_restarts, double restart_delay_s)
+      : spec_(spec),
+        bin_dir_(std::move(bin_dir)),
+        grace_s_(grace_s),
+        max_restarts_(max_restarts),
         restart_delay_(std::chrono::milliseconds(static_cast<long>(restart_delay_s * 1000))),
         tty_(isatty(STDOUT_FILENO)) {}
 
@@ -174,8 +178,9 @@ class Launcher {
     for (const auto& c : children_)
       std::fprintf(stderr, "[launch] %-*s %s\n", static_cast<int>(width_), c.name.c_str(),
                    describe(c.status).c_str());
-    if (!speed_.empty()) std::fprintf(stderr, "[launch] %s clock, %s\n", uuv::config::to_string(spec_.clock),
-                                      speed_.c_str());
+    if (!speed_.empty())
+      std::fprintf(stderr, "[launch] %s clock, %s\n", uuv::config::to_string(spec_.clock),
+                   speed_.c_str());
     return exit_code;
   }
 
@@ -194,8 +199,8 @@ class Launcher {
       }
       return false;
     }
-    if (WIFEXITED(c.status) && (WEXITSTATUS(c.status) == 0 || WEXITSTATUS(c.status) == 2 ||
-                                WEXITSTATUS(c.status) == 127))
+    if (WIFEXITED(c.status) &&
+        (WEXITSTATUS(c.status) == 0 || WEXITSTATUS(c.status) == 2 || WEXITSTATUS(c.status) == 127))
       return false;
     c.restart_pending = true;
     c.restart_at = std::chrono::steady_clock::now() + restart_delay_;
@@ -260,7 +265,8 @@ class Launcher {
       for (const auto& a : s.args) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
       execvp(exe.c_str(), argv.data());
-      std::fprintf(stderr, "cannot start '%s' (%s): %s\n", s.exec.c_str(), exe.c_str(), std::strerror(errno));
+      std::fprintf(stderr, "cannot start '%s' (%s): %s\n", s.exec.c_str(), exe.c_str(),
+                   std::strerror(errno));
       _exit(127);
     }
     close(pipefd[1]);
@@ -408,12 +414,16 @@ int main(int argc, char** argv) {
   double grace = 5.0, restart_delay = 0.5;
   int max_restarts = 5;
   app.add_option("launch_file", file, "launch YAML (e.g. configs/launch/sim.yaml)")->required();
-  app.add_option("--bin-dir", bin_dir, "where the service executables are (default: next to uuv_launch)");
-  app.add_option("--domain", domain, "override the launch file's domain_id")->check(CLI::Range(0, 232));
-  app.add_option("--grace", grace, "seconds between SIGTERM and SIGKILL at shutdown")->check(CLI::Range(0.1, 60.0));
+  app.add_option("--bin-dir", bin_dir,
+                 "where the service executables are (default: next to uuv_launch)");
+  app.add_option("--domain", domain, "override the launch file's domain_id")
+      ->check(CLI::Range(0, 232));
+  app.add_option("--grace", grace, "seconds between SIGTERM and SIGKILL at shutdown")
+      ->check(CLI::Range(0.1, 60.0));
   app.add_option("--max-restarts", max_restarts, "restarts of each `restart: true` service")
       ->check(CLI::Range(0, 1000));
-  app.add_option("--restart-delay", restart_delay, "seconds between a restartable service's death and its restart")
+  app.add_option("--restart-delay", restart_delay,
+                 "seconds between a restartable service's death and its restart")
       ->check(CLI::Range(0.0, 60.0));
   std::string keystore;
   bool insecure_open_domain = false;
@@ -464,7 +474,7 @@ int main(int argc, char** argv) {
       !prepare_security(spec, bin_dir, keystore_origin))
     return 1;
   if (pipe(g_sig_pipe) != 0) return 1;
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);

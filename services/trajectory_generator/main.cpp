@@ -27,6 +27,8 @@
 // listeners (each takes only from its own reader; one mutex serialises the core); loop: in
 // the main thread. The report (--report): service::Report + states, plans, goals, accepted,
 // rejected, replans, reached, aborted, late_goals, deadline_missed_*.
+#include "uuv/service/main.hpp"
+
 #include <cmath>
 #include <mutex>
 #include <optional>
@@ -36,7 +38,6 @@
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/publisher.hpp"
 #include "uuv/dds/subscriber.hpp"
-#include "uuv/service/main.hpp"
 #include "uuv/service/runtime.hpp"
 
 namespace uuv {
@@ -75,11 +76,14 @@ class Generator : service::ServiceBase {
   }
 
   int run() {
-    ctx_.log->info("{} clock, {:g} Hz, replan threshold {:g} m, reference start {:g} m, max depth {:g} m",
-                   service::to_string(ctx_.clock), ctx_.rate_hz, a_.replan_threshold_m, a_.reference_start_m,
-                   ctx_.vehicle.max_depth_m);
-    goals_.emplace(part_, dds::EndpointOptions{}, service::on_data(dispatch_, wake_, [this] { on_goals(); }));
-    states_.emplace(part_, service::monitor_endpoint(ctx_), service::on_data(dispatch_, wake_, [this] { on_states(); }));
+    ctx_.log->info(
+        "{} clock, {:g} Hz, replan threshold {:g} m, reference start {:g} m, max depth {:g} m",
+        service::to_string(ctx_.clock), ctx_.rate_hz, a_.replan_threshold_m, a_.reference_start_m,
+        ctx_.vehicle.max_depth_m);
+    goals_.emplace(part_, dds::EndpointOptions{},
+                   service::on_data(dispatch_, wake_, [this] { on_goals(); }));
+    states_.emplace(part_, service::monitor_endpoint(ctx_),
+                    service::on_data(dispatch_, wake_, [this] { on_states(); }));
     // The handlers use goals_ / states_: both are built.
     goals_->listen();
     states_->listen();
@@ -90,14 +94,15 @@ class Generator : service::ServiceBase {
       }
     }
     std::lock_guard<std::mutex> lock(mu_);
-    ctx_.log->info("stopping: {} states, {} plans, {} goals ({} rejected), {} replans", n_.states, n_.plans,
-                   n_.goals, log_.rejected, log_.replans);
+    ctx_.log->info("stopping: {} states, {} plans, {} goals ({} rejected), {} replans", n_.states,
+                   n_.plans, n_.goals, log_.rejected, log_.replans);
     write_report();
     return 0;
   }
 
  private:
-  static stack::TrajectoryGeneratorCore::Options options(const service::Context& ctx, const Args& a) {
+  static stack::TrajectoryGeneratorCore::Options options(const service::Context& ctx,
+                                                         const Args& a) {
     stack::TrajectoryGeneratorCore::Options o;
     o.replan_threshold_m = a.replan_threshold_m;
     o.reference_start_m = a.reference_start_m;
@@ -122,11 +127,12 @@ class Generator : service::ServiceBase {
       if (m.vehicle_id() != me_) continue;
       ++n_.goals;
       const stack::Goal g = dds::from_msg(m);
-      ctx_.log->debug("goal {} received: {:g} m {} (arrival {:g} s)", g.id, g.depth_m, stack::to_string(g.kind),
-                      g.arrival_time_s);
+      ctx_.log->debug("goal {} received: {:g} m {} (arrival {:g} s)", g.id, g.depth_m,
+                      stack::to_string(g.kind), g.arrival_time_s);
       if (!schedule_.push(g, latest_))
         ctx_.log->error(
-            "lockstep: goal {} (decided at t = {:.3f} s) arrived after t = {:.3f} s: it starts late, "
+            "lockstep: goal {} (decided at t = {:.3f} s) arrived after t = {:.3f} s: it starts "
+            "late, "
             "the run is not reproducible (planner starved?)",
             g.id, stack::to_s(g.stamp_ns), stack::to_s(g.stamp_ns + schedule_.delay()));
     }
@@ -274,15 +280,19 @@ class Generator : service::ServiceBase {
 
 int main(int argc, char** argv) {
   uuv::Args a;
-  return uuv::service::run_service<uuv::Generator>(argc, argv, "trajectory_generator", a, [&](CLI::App& app) {
-    app.add_option("--replan-threshold", a.replan_threshold_m, "replan from the state when |z - z_d| exceeds this [m]")
+  return uuv::service::run_service<
+      uuv::Generator>(argc, argv, "trajectory_generator", a, [&](CLI::App& app) {
+    app.add_option("--replan-threshold", a.replan_threshold_m,
+                   "replan from the state when |z - z_d| exceeds this [m]")
         ->check(CLI::PositiveNumber);
-    app.add_option("--reference-start", a.reference_start_m,
-                   "plan a goal from the reference (the active plan) when |z - z_d| <= this, else from the "
-                   "state; 0: always from the state [m]")
+    app.add_option(
+           "--reference-start", a.reference_start_m,
+           "plan a goal from the reference (the active plan) when |z - z_d| <= this, else from the "
+           "state; 0: always from the state [m]")
         ->check(CLI::Range(0.0, 10.0));
     app.add_option("--goal-delay", a.goal_delay_s,
-                   "lockstep: a goal decided at state time t is decided here at t + this (deterministic runs) [s]")
+                   "lockstep: a goal decided at state time t is decided here at t + this "
+                   "(deterministic runs) [s]")
         ->check(CLI::Range(0.0, 60.0));
   });
 }

@@ -163,8 +163,9 @@ stack::PlanMessage random_plan(std::mt19937_64& rng, const core::VehicleParams& 
     core::TrajectoryOptions o = v.trajectory;
     o.continuity = rng() % 2 == 0 ? core::Continuity::Paper : core::Continuity::Smooth;
     const core::ForcePair& f = rng() % 2 == 0 ? v.time_optimal : v.energy_saving;
-    EXPECT_EQ(core::DepthPlan::compute(v.model, f, o, {0.0, depth(rng), speed(rng)}, depth(rng), p.plan),
-              core::PlanError::Ok);
+    EXPECT_EQ(
+        core::DepthPlan::compute(v.model, f, o, {0.0, depth(rng), speed(rng)}, depth(rng), p.plan),
+        core::PlanError::Ok);
   }
   return m;
 }

@@ -9,6 +9,7 @@ set(UUV_E2E_CASES
   bad_goals:65
   two_vehicles:66
   restart_controller_repeatedly:67
+  standby_resume:68
 )
 foreach(entry ${UUV_E2E_CASES})
   string(REPLACE ":" ";" parts ${entry})

@@ -18,6 +18,7 @@ import csv
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -472,6 +473,138 @@ def kill_generator(args, tmp):
           f"still HOLD when the generator restarts ({down[-1]['mode'] if down else 'no command'})")
     back = [r for r in after(cmds, t_restart) if r["mode"] == "TRACKING"]
     check(len(back) > 0, f"TRACKING again after the generator restart ({len(back)} commands)")
+
+
+def standby_launch_file(args, tmp, mission_path):
+    """configs/launch/sim_standby.yaml with absolute paths, its outputs in tmp and reports."""
+    cfg = os.path.join(os.path.abspath(args.repo), "configs")
+    text = open(os.path.join(cfg, "launch/sim_standby.yaml")).read()
+    ctl_args = '--profiles, "${profiles}", --clock, "${clock}", --rate, "${control_rate_hz}"]'
+    subs = [
+        ("${launch_dir}/../../recordings", tmp),
+        ("vehicle: ../vehicles/", f"vehicle: {cfg}/vehicles/"),
+        ("profiles: ../dds/", f"profiles: {cfg}/dds/"),
+        ("mission: ../missions/demo.yaml", f"mission: {mission_path}"),
+        ('--mission, "${mission}"]', f'--mission, "${{mission}}", --report, "{tmp}/mission.json"]'),
+    ]
+    for a, b in subs:
+        check(a in text, f"sim_standby.yaml contains '{a}'")
+        text = text.replace(a, b)
+    # The two controllers' argument lists end alike: give each its own report.
+    head, sep, rest = text.partition("  - name: controller_standby")
+    check(sep != "" and head.count(ctl_args) >= 1, "sim_standby.yaml names the primary and the standby")
+    i = head.rfind(ctl_args)
+    head = head[:i] + ctl_args[:-1] + f', --report, "{tmp}/primary.json"]' + head[i + len(ctl_args):]
+    j = rest.find(ctl_args)
+    rest = rest[:j] + ctl_args[:-1] + f', --report, "{tmp}/standby.json"]' + rest[j + len(ctl_args):]
+    path = os.path.join(tmp, "sim_standby.yaml")
+    with open(path, "w") as f:
+        f.write(head + sep + rest)
+    return path
+
+
+def pid_with_strength(name, strength):
+    """The pid of a running `name` whose environment carries UUV_OWNERSHIP_STRENGTH=strength."""
+    want = f"UUV_OWNERSHIP_STRENGTH={strength}".encode()
+    for d in os.listdir("/proc"):
+        if not d.isdigit():
+            continue
+        try:
+            with open(f"/proc/{d}/comm") as f:
+                if f.read().strip() != name:
+                    continue
+            with open(f"/proc/{d}/environ", "rb") as f:
+                if want in f.read().split(b"\0"):
+                    return int(d)
+        except OSError:
+            continue
+    return None
+
+
+@case
+def standby_resume(args, tmp):
+    """configs/launch/sim_standby.yaml: the primary controller is SIGSTOPped for 5 s mid-dive
+    (the standby flies meanwhile) and resumed. A resumed controller whose last state is older
+    than the stale bound commands nothing from its stale view: no failsafe command from it
+    after the resume (nor from anyone in the run), and the two controllers' commands for the
+    the thrusters see no swing when the primary takes them back (the recorder reads the
+    EXCLUSIVE topic as the thrusters do: the owner's commands); the mission completes within
+    its tolerances."""
+    m = mission(tmp, [{"depth": 20.0, "mode": "energy-saving", "hold": 1.0, "timeout": 90, "tolerance": 0.05}])
+    launch = standby_launch_file(args, tmp, m)
+    log_path = os.path.join(tmp, "launch.log")
+    log = open(log_path, "wb")
+    p = subprocess.Popen([os.path.join(args.bin, "uuv_launch"), launch, "--bin-dir", args.bin,
+                          "--domain", str(args.domain)], stdout=log, stderr=subprocess.STDOUT,
+                         stdin=subprocess.DEVNULL, start_new_session=True)
+    stopped = None
+    try:
+        # Mid-dive: the planner's status line (every second) reports a depth below 3 m.
+        end = time.time() + 60
+        while time.time() < end and p.poll() is None:
+            text = open(log_path, errors="replace").read()
+            zs = [float(x) for x in re.findall(r"moving, z = ([0-9.]+) m", text)]
+            if zs and zs[-1] >= 3.0:
+                break
+            time.sleep(0.2)
+        primary = pid_with_strength("uuv_controller", 100)
+        check(primary is not None, "the primary controller (ownership strength 100) is running")
+        os.kill(primary, signal.SIGSTOP)
+        stopped = primary
+        time.sleep(5.0)
+        os.kill(primary, signal.SIGCONT)
+        t_resume = time.time_ns()
+        stopped = None
+        rc = p.wait(timeout=180)
+    except subprocess.TimeoutExpired:
+        rc = None
+    finally:
+        if stopped is not None:
+            os.kill(stopped, signal.SIGCONT)
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGTERM)
+            try:
+                p.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+        log.close()
+    text = open(log_path, errors="replace").read()
+    tail = "\n".join("    " + line for line in text.splitlines()[-30:])
+    check(rc == 0, f"uuv_launch sim_standby.yaml: the mission completed (exit {rc})\n{tail}")
+    with open(os.path.join(tmp, "mission.json")) as f:
+        rep = json.load(f)
+    for i, leg in enumerate(rep["legs"]):
+        check(leg["done"] and leg["max_depth_err_m"] <= 0.05,
+              f"leg {i + 1} done, max depth error {leg['max_depth_err_m'] * 1e3:.1f} mm <= 50 mm")
+    with open(os.path.join(tmp, "primary.json")) as f:
+        primary_rep = json.load(f)
+    modes = primary_rep["modes"]
+    print(f"  primary: modes {json.dumps(modes)}, silent no-state checks {primary_rep['no_state_silent']}")
+    check(modes["FAILSAFE_NO_STATE"] == 0 and modes["FAILSAFE_NO_SETPOINT"] == 0,
+          "the resumed primary published no failsafe command")
+    check(primary_rep["no_state_silent"] > 0, "the resumed primary saw its stale view and stayed silent")
+    cmds = export_csv(args, os.path.join(tmp, "latest.mcap"), "uuv/thrust_command", tmp)
+    failsafe = [r for r in cmds if r["mode"].startswith("FAILSAFE")]
+    check(not failsafe, f"no failsafe command on the wire in the run ({len(failsafe)})")
+    steps = [(int(b["log_time_ns"]), abs(float(b["heave_force_n"]) - float(a["heave_force_n"])))
+             for a, b in zip(cmds, cmds[1:])]
+    near = [d for t, d in steps if abs(t - t_resume) <= 500_000_000]
+    away = [d for t, d in steps if abs(t - t_resume) > 500_000_000]
+    check(near and away, f"commands recorded around the resume ({len(near)}) and away from it ({len(away)})")
+    if near and away:
+        check(max(near) <= max(away) + 1.0,
+              f"no command swing at the handover: largest step within 0.5 s of the resume {max(near):.2f} N "
+              f"<= the plan's own largest step {max(away):.2f} N (+ 1 N)")
+
+
+def export_csv(args, mcap, topic, tmp):
+    out = os.path.join(tmp, topic.replace("/", "_") + ".csv")
+    r = subprocess.run([os.path.join(args.bin, "uuv_bag"), "export", mcap, "--topic", topic, "--csv", out],
+                       capture_output=True, text=True, timeout=120)
+    if r.returncode != 0:
+        raise Failure(f"uuv_bag export {mcap} --topic {topic}: exit {r.returncode}: {r.stderr.strip()}")
+    return read_csv(out)
 
 
 @case

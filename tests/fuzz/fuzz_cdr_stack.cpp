@@ -12,8 +12,9 @@ struct Types {
   std::vector<uuv::mcap::idl::TypeSet> sets;
   std::vector<std::string> names;
   Types() {
-    for (const char* f : {"VehicleState.idl", "ThrustCommand.idl", "DepthSetpoint.idl", "DepthPlan.idl", "DepthGoal.idl",
-                          "GoalStatus.idl", "ThrusterStatus.idl"}) {
+    for (const char* f :
+         {"VehicleState.idl", "ThrustCommand.idl", "DepthSetpoint.idl", "DepthPlan.idl",
+          "DepthGoal.idl", "GoalStatus.idl", "ThrusterStatus.idl"}) {
       uuv::mcap::idl::TypeSet one;
       const std::string text = uuv::mcap::idl::self_contained_idl(UUV_IDL_DIR, f);
       std::string err;

@@ -45,7 +45,9 @@ stack::StateSample state(std::uint64_t seq, Nanos stamp, double z, double v = 0,
   return s;
 }
 
-StateGuard make_state_guard() { return StateGuard(Envelope::from_vehicle(seed_vehicle()), TimeRules{}); }
+StateGuard make_state_guard() {
+  return StateGuard(Envelope::from_vehicle(seed_vehicle()), TimeRules{});
+}
 
 }  // namespace
 
@@ -86,14 +88,14 @@ TEST(StateGuard, RejectsTheInjectedValuesOfTheIssue) {
     double z, v, a;
     Reason why;
   } cases[] = {
-      {kNaN, 0, 0, Reason::kNonFinite},  {kInf, 0, 0, Reason::kNonFinite},
-      {-kInf, 0, 0, Reason::kNonFinite}, {2.0, kNaN, 0, Reason::kNonFinite},
-      {2.0, 0, -kInf, Reason::kNonFinite},
-      {1e9, 0, 0, Reason::kEnvelope},    {-1e9, 0, 0, Reason::kEnvelope},
-      {1e308, 0, 0, Reason::kEnvelope},  {-5000, 0, 0, Reason::kEnvelope},
-      {2.0, 1e9, 0, Reason::kEnvelope},  {2.0, 0, -1e308, Reason::kEnvelope},
-      {2.0, -4.0, 0, Reason::kEnvelope}, {2.0, 0, 30.0, Reason::kEnvelope},
-      {316.0, 0, 0, Reason::kEnvelope},  {-1.5, 0, 0, Reason::kEnvelope},
+      {kNaN, 0, 0, Reason::kNonFinite},    {kInf, 0, 0, Reason::kNonFinite},
+      {-kInf, 0, 0, Reason::kNonFinite},   {2.0, kNaN, 0, Reason::kNonFinite},
+      {2.0, 0, -kInf, Reason::kNonFinite}, {1e9, 0, 0, Reason::kEnvelope},
+      {-1e9, 0, 0, Reason::kEnvelope},     {1e308, 0, 0, Reason::kEnvelope},
+      {-5000, 0, 0, Reason::kEnvelope},    {2.0, 1e9, 0, Reason::kEnvelope},
+      {2.0, 0, -1e308, Reason::kEnvelope}, {2.0, -4.0, 0, Reason::kEnvelope},
+      {2.0, 0, 30.0, Reason::kEnvelope},   {316.0, 0, 0, Reason::kEnvelope},
+      {-1.5, 0, 0, Reason::kEnvelope},
   };
   std::uint64_t seq = 100;
   for (const auto& c : cases) {
@@ -151,8 +153,10 @@ TEST(StateGuard, StaleAndFutureStamps) {
   const Nanos now = 100 * kS;
   EXPECT_EQ(g.check(state(1, now - 201 * kMs, 1.0), kReal, now).reason, Reason::kStale);
   EXPECT_EQ(g.check(state(2, now + 51 * kMs, 1.0), kReal, now).reason, Reason::kFuture);
-  EXPECT_EQ(g.check(state(3, std::numeric_limits<Nanos>::max(), 1.0), kReal, now).reason, Reason::kFuture);
-  EXPECT_EQ(g.check(state(4, std::numeric_limits<Nanos>::min(), 1.0), kReal, now).reason, Reason::kStale);
+  EXPECT_EQ(g.check(state(3, std::numeric_limits<Nanos>::max(), 1.0), kReal, now).reason,
+            Reason::kFuture);
+  EXPECT_EQ(g.check(state(4, std::numeric_limits<Nanos>::min(), 1.0), kReal, now).reason,
+            Reason::kStale);
   EXPECT_EQ(g.check(state(5, 0, 1.0), kReal, now).reason, Reason::kStale);
   EXPECT_TRUE(g.check(state(6, now - 200 * kMs, 1.0), kReal, now).ok);
   EXPECT_TRUE(g.check(state(7, now + 50 * kMs, 1.0), kReal, now).ok);
@@ -180,7 +184,8 @@ TEST(StateGuard, InterleavedSecondWriter) {
     } else if (k % 3 == 1 && k > 1) {
       EXPECT_EQ(g.check(state(other_seq - 5, t, z, v), kOther, t).reason, Reason::kSequence) << k;
     } else if (k % 3 == 2) {
-      EXPECT_EQ(g.check(state(++other_seq, t, z + 0.6, v), kOther, t).reason, Reason::kInnovation) << k;
+      EXPECT_EQ(g.check(state(++other_seq, t, z + 0.6, v), kOther, t).reason, Reason::kInnovation)
+          << k;
     }
   }
   EXPECT_EQ(real_rejected, 0);
@@ -274,12 +279,12 @@ Descent fly(double z0, double target, double rate_hz, double sigma_z, double sig
             std::mt19937_64& rng, double variation = 0.2) {
   const core::VehicleParams v = seed_vehicle();
   core::DepthPlan plan;
-  EXPECT_EQ(core::DepthPlan::compute(v.model, v.time_optimal, v.trajectory, core::PlanStart{0.0, z0, 0.0},
-                                     target, plan),
+  EXPECT_EQ(core::DepthPlan::compute(v.model, v.time_optimal, v.trajectory,
+                                     core::PlanStart{0.0, z0, 0.0}, target, plan),
             core::PlanError::Ok);
   const core::SlidingModeController smc(v);
-  const core::DepthPlant plant(v.model, core::PlantVariation::seed(v.model, variation, variation > 0 ? 5.0 : 0.0),
-                               v.limits);
+  const core::DepthPlant plant(
+      v.model, core::PlantVariation::seed(v.model, variation, variation > 0 ? 5.0 : 0.0), v.limits);
   std::normal_distribution<double> nz(0.0, sigma_z), nv(0.0, sigma_v);
   const double dt = 1.0 / rate_hz;
   core::DepthState x{z0, 0.0};
@@ -291,7 +296,8 @@ Descent fly(double z0, double target, double rate_hz, double sigma_z, double sig
     const core::Setpoint sp = plan.evaluate(t);
     const double u = smc.update(x.depth_m, x.velocity_mps, sp).thrust_n;
     const double acc = plant.acceleration(t, x, u);
-    d.states.push_back(state(static_cast<std::uint64_t>(k + 1), t_base + static_cast<Nanos>(std::llround(t * 1e9)),
+    d.states.push_back(state(static_cast<std::uint64_t>(k + 1),
+                             t_base + static_cast<Nanos>(std::llround(t * 1e9)),
                              x.depth_m + nz(rng), x.velocity_mps + nv(rng), acc));
     x = plant.step_rk4(t, x, u, dt);
   }
@@ -373,7 +379,7 @@ TEST(GuardProperty, RandomValidNeverRejectedRandomCorruptionAlwaysRejected) {
     for (std::size_t k = 0; k < d.states.size(); ++k) {
       stack::StateSample s = d.states[k];
       const Nanos now = s.stamp_ns + static_cast<Nanos>(U(rng) * 20 * kMs);  // transport delay
-      if (k > 5 && U(rng) < 0.05) continue;  // dropped sample
+      if (k > 5 && U(rng) < 0.05) continue;                                  // dropped sample
       if (k > 5 && U(rng) < 0.05) {
         // A corruption from the same GUID as the real writer or from a second one.
         const bool same = U(rng) < 0.5;
@@ -383,11 +389,26 @@ TEST(GuardProperty, RandomValidNeverRejectedRandomCorruptionAlwaysRejected) {
         const int kind = static_cast<int>(U(rng) * 9);
         const double sign = U(rng) < 0.5 ? -1.0 : 1.0;
         switch (kind) {
-          case 0: c.depth_m = kNaN; expect = Reason::kNonFinite; break;
-          case 1: c.velocity_mps = sign * kInf; expect = Reason::kNonFinite; break;
-          case 2: c.depth_m = sign * (U(rng) < 0.5 ? 1e9 : 1e308); expect = Reason::kEnvelope; break;
-          case 3: c.depth_m = -5000.0; expect = Reason::kEnvelope; break;
-          case 4: c.accel_mps2 = sign * 1e9; expect = Reason::kEnvelope; break;
+          case 0:
+            c.depth_m = kNaN;
+            expect = Reason::kNonFinite;
+            break;
+          case 1:
+            c.velocity_mps = sign * kInf;
+            expect = Reason::kNonFinite;
+            break;
+          case 2:
+            c.depth_m = sign * (U(rng) < 0.5 ? 1e9 : 1e308);
+            expect = Reason::kEnvelope;
+            break;
+          case 3:
+            c.depth_m = -5000.0;
+            expect = Reason::kEnvelope;
+            break;
+          case 4:
+            c.accel_mps2 = sign * 1e9;
+            expect = Reason::kEnvelope;
+            break;
           case 5: {  // plausible but wrong: a jump of 0.5 .. 3 m that stays in the envelope
             const double jump = 0.5 + 2.5 * U(rng);
             c.depth_m = s.depth_m + ((s.depth_m - jump < -0.9) ? jump : sign * jump);
@@ -396,11 +417,19 @@ TEST(GuardProperty, RandomValidNeverRejectedRandomCorruptionAlwaysRejected) {
           }
           case 6:  // replayed seq of the real writer
             c.seq = s.seq > 3 ? s.seq - 1 - static_cast<std::uint64_t>(U(rng) * 3) : 0;
-            if (!same) { c.seq = s.seq; }
+            if (!same) {
+              c.seq = s.seq;
+            }
             expect = same ? Reason::kSequence : Reason::kCount;
             break;
-          case 7: c.stamp_ns = now - rules.max_age_ns - kMs - static_cast<Nanos>(U(rng) * 1e12); expect = Reason::kStale; break;
-          default: c.stamp_ns = now + rules.max_future_ns + kMs + static_cast<Nanos>(U(rng) * 1e12); expect = Reason::kFuture; break;
+          case 7:
+            c.stamp_ns = now - rules.max_age_ns - kMs - static_cast<Nanos>(U(rng) * 1e12);
+            expect = Reason::kStale;
+            break;
+          default:
+            c.stamp_ns = now + rules.max_future_ns + kMs + static_cast<Nanos>(U(rng) * 1e12);
+            expect = Reason::kFuture;
+            break;
         }
         if (kind == 6 && !same) continue;  // a second writer's first seq is legitimately new
         if (kind == 7 && same) expect = Reason::kSequence;  // same writer: time travel first
@@ -411,13 +440,15 @@ TEST(GuardProperty, RandomValidNeverRejectedRandomCorruptionAlwaysRejected) {
           // Feed the real sample first so the replay is a regression of an accepted seq.
           ASSERT_TRUE(g.check(s, kReal, now).ok) << "trial " << trial << " k " << k;
           const Verdict v = g.check(c, kReal, now);
-          EXPECT_EQ(v.reason, expect) << "trial " << trial << " k " << k << " kind " << kind << ": " << v.detail;
+          EXPECT_EQ(v.reason, expect)
+              << "trial " << trial << " k " << k << " kind " << kind << ": " << v.detail;
           ++corruptions;
           continue;
         }
         const Verdict v = g.check(c, same ? kReal : kOther, now);
         EXPECT_FALSE(v.ok) << "trial " << trial << " k " << k << " kind " << kind;
-        EXPECT_EQ(v.reason, expect) << "trial " << trial << " k " << k << " kind " << kind << ": " << v.detail;
+        EXPECT_EQ(v.reason, expect)
+            << "trial " << trial << " k " << k << " kind " << kind << ": " << v.detail;
         ++corruptions;
       }
       const Verdict v = g.check(s, kReal, now);
@@ -432,7 +463,8 @@ TEST(GuardProperty, RandomValidNeverRejectedRandomCorruptionAlwaysRejected) {
 // ---- SetpointGuard -------------------------------------------------------------------------
 
 namespace {
-stack::SetpointSample setpoint(std::uint64_t seq, Nanos stamp, double z, double v = 0, double u = 6.0) {
+stack::SetpointSample setpoint(std::uint64_t seq, Nanos stamp, double z, double v = 0,
+                               double u = 6.0) {
   stack::SetpointSample s;
   s.seq = seq;
   s.stamp_ns = stamp;
@@ -480,11 +512,13 @@ TEST(SetpointGuard, EachReason) {
   EXPECT_EQ(g.check(s, kOther, now).reason, Reason::kEnvelope);
   EXPECT_EQ(g.check(setpoint(10, now + 2 * period, 3.0), kReal, now).reason, Reason::kSequence);
   // Time travel beyond the lead window.
-  EXPECT_EQ(g.check(setpoint(12, now + period - lead - 1, 3.0), kReal, now).reason, Reason::kSequence);
+  EXPECT_EQ(g.check(setpoint(12, now + period - lead - 1, 3.0), kReal, now).reason,
+            Reason::kSequence);
   EXPECT_EQ(g.check(setpoint(13, now - 501 * kMs, 3.0), kOther, now).reason, Reason::kStale);
   // Future: lead + max_future is allowed, beyond is not.
   EXPECT_TRUE(g.check(setpoint(14, now + lead + 100 * kMs, 3.0), kOther, now).ok);
-  EXPECT_EQ(g.check(setpoint(15, now + lead + 101 * kMs, 3.0), kOther, now).reason, Reason::kFuture);
+  EXPECT_EQ(g.check(setpoint(15, now + lead + 101 * kMs, 3.0), kOther, now).reason,
+            Reason::kFuture);
   EXPECT_EQ(g.counters().count(Reason::kNonFinite), 2u);
   EXPECT_EQ(g.counters().count(Reason::kEnvelope), 5u);
   EXPECT_EQ(g.counters().count(Reason::kSequence), 2u);

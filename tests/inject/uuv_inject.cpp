@@ -6,10 +6,10 @@
 // seq numbers, plausible-but-wrong depths (jumps of 0.5..3 m off the real track), and valid
 // echoes of the real samples (so its own writer has an accepted history for the replay /
 // time-travel kinds to regress from; "stale" goes out through a second writer without
-// history, so the guard judges its stamp and not its order). Seeded and configurable; it also WATCHES the real
-// stream (samples of other writers only): every thrust command of the real controller
-// (count, non-finite, outside thrust.limits, min/max) and every GoalStatus (REACHED ids),
-// and writes both, with what it sent (counts per topic and kind), to --report as JSON.
+// history, so the guard judges its stamp and not its order). Seeded and configurable; it also
+// WATCHES the real stream (samples of other writers only): every thrust command of the real
+// controller (count, non-finite, outside thrust.limits, min/max) and every GoalStatus (REACHED
+// ids), and writes both, with what it sent (counts per topic and kind), to --report as JSON.
 //
 //   uuv_inject --domain N --vehicle-id ID --vehicle FILE [--profiles XML] [--seed S]
 //              [--rate HZ] [--duration S] [--topics state,command,setpoint]
@@ -18,19 +18,18 @@
 // Exit: 0 after --duration (or SIGINT/SIGTERM), 1 on a configuration error, 2 if no real
 // sample of an injected topic was seen within --wait-real seconds (nothing to interleave).
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
 #include <set>
@@ -61,8 +60,9 @@ Nanos wall_ns() {
       .count();
 }
 
-const std::vector<std::string> kAllKinds = {"nan", "inf", "ninf", "big", "huge", "deep", "over",
-                                            "stale", "time_travel", "future", "replay", "jump", "echo"};
+const std::vector<std::string> kAllKinds = {"nan",    "inf",  "ninf",  "big",         "huge",
+                                            "deep",   "over", "stale", "time_travel", "future",
+                                            "replay", "jump", "echo"};
 // Kinds that are not sent on a topic by default: a plausible-but-wrong command or setpoint
 // cannot be told from a real one by an input guard (it would need ownership of the topic), so
 // "jump" is a state-only kind (the innovation gate).
@@ -84,7 +84,8 @@ std::vector<std::string> split(const std::string& s) {
   return out;
 }
 
-bool same_prefix(const eprosima::fastrtps::rtps::GUID_t& g, const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
+bool same_prefix(const eprosima::fastrtps::rtps::GUID_t& g,
+                 const eprosima::fastrtps::rtps::GuidPrefix_t& p) {
   return g.guidPrefix == p;
 }
 
@@ -105,7 +106,8 @@ struct Watch {
   void poll(const eprosima::fastrtps::rtps::GuidPrefix_t& self, const std::string& vehicle, F&& f) {
     Msg m;
     eprosima::fastdds::dds::SampleInfo info;
-    while (sub.native()->take_next_sample(&m, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    while (sub.native()->take_next_sample(&m, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       if (same_prefix(info.sample_identity.writer_guid(), self)) continue;
       if (udds::vehicle_of(m) != vehicle) continue;
@@ -119,22 +121,29 @@ struct Watch {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"uuv_inject: hostile second writer of vehicle_state / thrust_command / depth_setpoint / depth_plan"};
+  CLI::App app{
+      "uuv_inject: hostile second writer of vehicle_state / thrust_command / depth_setpoint / "
+      "depth_plan"};
   std::uint32_t domain = 0;
-  std::string vehicle_id = "e2e-1", vehicle_file, profiles, report_path, topics_s = "state,command,setpoint";
+  std::string vehicle_id = "e2e-1", vehicle_file, profiles, report_path,
+              topics_s = "state,command,setpoint";
   std::string kinds_s;
   std::uint64_t seed = 1;
   double rate_hz = 20.0, duration_s = 10.0, wait_real_s = 30.0, deadline_s = 0.001;
   app.add_option("--domain", domain, "DDS domain id")->required();
   app.add_option("--vehicle-id", vehicle_id, "the vehicle's id (the key of the samples)");
   app.add_option("--vehicle", vehicle_file, "vehicle YAML (thrust limits, envelope)")->required();
-  app.add_option("--profiles", profiles, "Fast DDS XML profiles (default: $FASTRTPS_DEFAULT_PROFILES_FILE)");
+  app.add_option("--profiles", profiles,
+                 "Fast DDS XML profiles (default: $FASTRTPS_DEFAULT_PROFILES_FILE)");
   app.add_option("--seed", seed, "random seed");
-  app.add_option("--rate", rate_hz, "injected samples per second PER TOPIC")->check(CLI::Range(0.1, 1000.0));
-  app.add_option("--duration", duration_s, "seconds of injection after the first real sample")->check(CLI::Range(0.0, 1e6));
+  app.add_option("--rate", rate_hz, "injected samples per second PER TOPIC")
+      ->check(CLI::Range(0.1, 1000.0));
+  app.add_option("--duration", duration_s, "seconds of injection after the first real sample")
+      ->check(CLI::Range(0.0, 1e6));
   app.add_option("--topics", topics_s, "comma list of: state, command, setpoint, plan");
   app.add_option("--kinds", kinds_s, "comma list of kinds (default: all that apply to a topic)");
-  app.add_option("--wait-real", wait_real_s, "seconds to wait for the real stream before injecting");
+  app.add_option("--wait-real", wait_real_s,
+                 "seconds to wait for the real stream before injecting");
   app.add_option("--deadline", deadline_s, "offered deadline of the writers [s] (<= any reader's)");
   app.add_option("--report", report_path, "JSON file: what was sent, what the real stream did");
   CLI11_PARSE(app, argc, argv);
@@ -142,7 +151,8 @@ int main(int argc, char** argv) {
   const std::vector<std::string> topics = split(topics_s);
   for (const auto& t : topics) {
     if (t != "state" && t != "command" && t != "setpoint" && t != "plan") {
-      std::cerr << "uuv_inject: --topics: unknown topic '" << t << "' (state, command, setpoint, plan)\n";
+      std::cerr << "uuv_inject: --topics: unknown topic '" << t
+                << "' (state, command, setpoint, plan)\n";
       return 1;
     }
   }
@@ -197,7 +207,8 @@ int main(int argc, char** argv) {
   // What the real stream did.
   struct CommandStats {
     std::uint64_t count = 0, non_finite = 0, out_of_limits = 0;
-    double min = std::numeric_limits<double>::infinity(), max = -std::numeric_limits<double>::infinity();
+    double min = std::numeric_limits<double>::infinity(),
+           max = -std::numeric_limits<double>::infinity();
   } cs;
   std::map<std::string, std::uint64_t> command_modes;          // controller mode -> commands
   std::map<std::uint32_t, std::set<std::string>> goal_states;  // goal id -> states seen
@@ -226,7 +237,8 @@ int main(int argc, char** argv) {
   };
 
   // Wait for the real stream of every injected topic.
-  const auto wait_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_real_s);
+  const auto wait_end =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_real_s);
   auto have_all = [&]() {
     for (const auto& t : topics) {
       if (t == "state" && !w_state.latest) return false;
@@ -241,25 +253,29 @@ int main(int argc, char** argv) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   if (!have_all()) {
-    std::cerr << "uuv_inject: no real sample of every injected topic within " << wait_real_s << " s\n";
+    std::cerr << "uuv_inject: no real sample of every injected topic within " << wait_real_s
+              << " s\n";
     return 2;
   }
-  std::printf("uuv_inject: real stream seen, injecting %s at %g Hz per topic for %g s (seed %llu)\n",
-              topics_s.c_str(), rate_hz, duration_s, static_cast<unsigned long long>(seed));
+  std::printf(
+      "uuv_inject: real stream seen, injecting %s at %g Hz per topic for %g s (seed %llu)\n",
+      topics_s.c_str(), rate_hz, duration_s, static_cast<unsigned long long>(seed));
   std::fflush(stdout);
 
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> U(0.0, 1.0);
   auto uniform = [&](double a, double b) { return a + (b - a) * U(rng); };
   auto sign = [&]() { return U(rng) < 0.5 ? -1.0 : 1.0; };
-  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN(),
+               inf = std::numeric_limits<double>::infinity();
   std::map<std::string, std::map<std::string, std::uint64_t>> sent;
   std::map<std::string, std::uint64_t> own_seq;
   std::map<std::string, Nanos> own_stamp;         // latest valid (echo) stamp sent per topic
   std::map<std::string, std::uint64_t> echo_seq;  // seq of the latest valid (echo) sample
 
   // The value of a corruption kind for one double field ("" = not a value kind).
-  auto bad_value = [&](const std::string& kind, double range_hi, double nominal) -> std::optional<double> {
+  auto bad_value = [&](const std::string& kind, double range_hi,
+                       double nominal) -> std::optional<double> {
     if (kind == "nan") return nan;
     if (kind == "inf") return inf;
     if (kind == "ninf") return -inf;
@@ -295,7 +311,8 @@ int main(int argc, char** argv) {
   std::uint64_t write_failures = 0;
   while (!g_stop && std::chrono::steady_clock::now() < t_end) {
     // Random phase inside each period, so the injected samples interleave with the real ones.
-    const auto at = next + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * U(rng));
+    const auto at =
+        next + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * U(rng));
     next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
     while (!g_stop && std::chrono::steady_clock::now() < at) {
       poll_all();
@@ -307,7 +324,8 @@ int main(int argc, char** argv) {
       for (const auto& k : kinds)
         if (applies(topic, k)) ks.push_back(k);
       if (ks.empty()) continue;
-      const std::string kind = ks[static_cast<std::size_t>(U(rng) * static_cast<double>(ks.size())) % ks.size()];
+      const std::string kind =
+          ks[static_cast<std::size_t>(U(rng) * static_cast<double>(ks.size())) % ks.size()];
       const Nanos now = wall_ns();
       bool ok = true;
       if (topic == "state") {
@@ -344,7 +362,8 @@ int main(int argc, char** argv) {
         msg::DepthPlan p = *w_plan.latest;  // the real decision, corrupted in one value
         p.seq(++own_seq[topic]);
         msg::PlanPiece& piece = p.pieces().back();
-        msg::PlanArc& arc = piece.arcs()[static_cast<std::size_t>(U(rng) * static_cast<double>(piece.arcs().size())) %
+        msg::PlanArc& arc = piece.arcs()[static_cast<std::size_t>(
+                                             U(rng) * static_cast<double>(piece.arcs().size())) %
                                          piece.arcs().size()];
         const double hi = std::max(std::fabs(v.limits.low_n), std::fabs(v.limits.high_n));
         if (kind == "over") {
@@ -369,7 +388,8 @@ int main(int argc, char** argv) {
         const Nanos validity = p.valid_until_ns - p.stamp_ns;
         p.stamp_ns = stamp;
         p.valid_until_ns = stamp + (validity > 0 ? validity : 0);
-        if (auto bad = bad_value(kind, kind == "over" ? env.max_speed_mps : 0.0, p.sp.velocity_mps)) {
+        if (auto bad =
+                bad_value(kind, kind == "over" ? env.max_speed_mps : 0.0, p.sp.velocity_mps)) {
           if (kind == "over") {
             p.sp.velocity_mps = *bad;
           } else if (U(rng) < 0.7) {
@@ -397,7 +417,8 @@ int main(int argc, char** argv) {
   nlohmann::json rep;
   rep["seed"] = seed;
   rep["rate_hz"] = rate_hz;
-  rep["duration_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  rep["duration_s"] =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   rep["write_failures"] = write_failures;
   nlohmann::json js = nlohmann::json::object();
   for (const auto& [topic, m] : sent) {
@@ -409,16 +430,21 @@ int main(int argc, char** argv) {
     js[topic]["total"] = total;
   }
   rep["sent"] = js;
-  rep["topic_names"] = {{"state", "uuv/vehicle_state"}, {"command", "uuv/thrust_command"},
-                        {"setpoint", "uuv/depth_setpoint"}, {"plan", "uuv/depth_plan"}};
+  rep["topic_names"] = {{"state", "uuv/vehicle_state"},
+                        {"command", "uuv/thrust_command"},
+                        {"setpoint", "uuv/depth_setpoint"},
+                        {"plan", "uuv/depth_plan"}};
   rep["observed"]["vehicle_state"] = w_state.count;
   rep["observed"]["depth_setpoint"] = w_sp.count;
   rep["observed"]["depth_plan"] = w_plan.count;
-  rep["observed"]["thrust_command"] = {{"count", cs.count}, {"non_finite", cs.non_finite},
-                                       {"out_of_limits", cs.out_of_limits},
-                                       {"min_n", cs.count > cs.non_finite ? nlohmann::json(cs.min) : nlohmann::json()},
-                                       {"max_n", cs.count > cs.non_finite ? nlohmann::json(cs.max) : nlohmann::json()},
-                                       {"limit_low_n", v.limits.low_n}, {"limit_high_n", v.limits.high_n}};
+  rep["observed"]["thrust_command"] = {
+      {"count", cs.count},
+      {"non_finite", cs.non_finite},
+      {"out_of_limits", cs.out_of_limits},
+      {"min_n", cs.count > cs.non_finite ? nlohmann::json(cs.min) : nlohmann::json()},
+      {"max_n", cs.count > cs.non_finite ? nlohmann::json(cs.max) : nlohmann::json()},
+      {"limit_low_n", v.limits.low_n},
+      {"limit_high_n", v.limits.high_n}};
   rep["observed"]["thrust_command"]["modes"] = command_modes;
   nlohmann::json gs = nlohmann::json::object();
   for (const auto& [id, states] : goal_states) gs[std::to_string(id)] = states;

@@ -33,9 +33,9 @@ constexpr uint32_t kDomain = 166;
 
 struct Announced {
   std::string type_name;
-  bool type_information = false;  ///< PID_TYPE_INFORMATION
-  bool type_identifier = false;   ///< PID_TYPE_IDV1
-  bool type_object = false;       ///< PID_TYPE_OBJECTV1
+  bool type_information = false;                             ///< PID_TYPE_INFORMATION
+  bool type_identifier = false;                              ///< PID_TYPE_IDV1
+  bool type_object = false;                                  ///< PID_TYPE_OBJECTV1
   std::vector<fdds::DataRepresentationId_t> representation;  ///< PID_DATA_REPRESENTATION
 };
 

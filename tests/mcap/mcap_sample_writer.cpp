@@ -21,7 +21,9 @@ namespace {
 // Minimal XCDR1 little-endian encoder filling fields with values derived from k.
 class Encoder {
  public:
-  Encoder(const idl::TypeSet& ts, std::uint64_t k) : ts_(ts), k_(k) { b_ = {0x00, 0x01, 0x00, 0x00}; }
+  Encoder(const idl::TypeSet& ts, std::uint64_t k) : ts_(ts), k_(k) {
+    b_ = {0x00, 0x01, 0x00, 0x00};
+  }
   std::vector<std::uint8_t> encode(const idl::Struct& st) {
     put_struct(st);
     return b_;
@@ -64,11 +66,22 @@ class Encoder {
         return;
       case K::Primitive:
         switch (t.primitive) {
-          case P::Bool: return le(k_ % 2, 1);
-          case P::Octet: case P::Char: case P::Int8: case P::UInt8: return le(k_ & 0x7F, 1);
-          case P::Int16: case P::UInt16: return le(k_ & 0x7FFF, 2);
-          case P::Int32: case P::UInt32: return le(k_, 4);
-          case P::Int64: case P::UInt64: return le(k_, 8);
+          case P::Bool:
+            return le(k_ % 2, 1);
+          case P::Octet:
+          case P::Char:
+          case P::Int8:
+          case P::UInt8:
+            return le(k_ & 0x7F, 1);
+          case P::Int16:
+          case P::UInt16:
+            return le(k_ & 0x7FFF, 2);
+          case P::Int32:
+          case P::UInt32:
+            return le(k_, 4);
+          case P::Int64:
+          case P::UInt64:
+            return le(k_, 8);
           case P::Float: {
             const float f = static_cast<float>(k_) * 0.5f;
             std::uint32_t u;
@@ -148,14 +161,16 @@ int main(int argc, char** argv) {
   const std::uint64_t n = std::stoull(argv[3]);
   try {
     if (mode != "recover") {
-      print(write_recording(out, mode == "zstd" ? mc::Compression::Zstd : mc::Compression::None, n));
+      print(
+          write_recording(out, mode == "zstd" ? mc::Compression::Zstd : mc::Compression::None, n));
       return 0;
     }
     const std::string full = out + ".full", cut = out + ".cut";
     write_recording(full, mc::Compression::Zstd, n);
     std::ifstream in(full, std::ios::binary);
     std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 6 / 10));
+    std::ofstream(cut, std::ios::binary)
+        .write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 6 / 10));
     const auto res = mc::recover(cut, out);
     if (!res.ok) {
       std::cerr << "recover failed: " << res.error << "\n";
@@ -167,7 +182,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     std::map<std::string, std::uint64_t> counts;
-    for (const auto& [cid, st] : r.statistics().channels) counts[r.channel(cid)->topic] = st.message_count;
+    for (const auto& [cid, st] : r.statistics().channels)
+      counts[r.channel(cid)->topic] = st.message_count;
     std::cerr << "recovered " << res.messages << " messages from " << res.chunks_read
               << " chunks of a file truncated at 60 %\n";
     print(counts);

@@ -18,10 +18,10 @@ namespace uuv::vehicle {
 namespace {
 
 constexpr Nanos kMs = 1'000'000;
-constexpr Nanos kPeriod = 10 * kMs;     // 100 Hz control loop
-constexpr Nanos kDeadline = 25 * kMs;   // 2.5 periods (configs/dds/profiles.xml)
-constexpr Nanos kLatency = 2 * kMs;     // delivery, at most
-constexpr Nanos kTimerLate = 3 * kMs;   // deadline-missed event, at most this late
+constexpr Nanos kPeriod = 10 * kMs;    // 100 Hz control loop
+constexpr Nanos kDeadline = 25 * kMs;  // 2.5 periods (configs/dds/profiles.xml)
+constexpr Nanos kLatency = 2 * kMs;    // delivery, at most
+constexpr Nanos kTimerLate = 3 * kMs;  // deadline-missed event, at most this late
 
 struct Trial {
   std::uint64_t neutral_events = 0;

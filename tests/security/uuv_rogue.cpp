@@ -19,13 +19,12 @@
 // Exit: 0 after --duration, 3 when the participant or the writer was refused locally (e.g.
 // no publish permission: a refusal is also a result), 2 bad command line.
 #include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <thread>

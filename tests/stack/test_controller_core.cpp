@@ -16,16 +16,16 @@ using namespace uuv::stack;
 using uuv::stack::testing::Loop;
 
 namespace {
-PlanMessage one_plan(const core::VehicleParams& v, std::uint32_t plan_id, Nanos decided_at, Nanos start,
-                     double from_m, double to_m, std::uint32_t goal_id) {
+PlanMessage one_plan(const core::VehicleParams& v, std::uint32_t plan_id, Nanos decided_at,
+                     Nanos start, double from_m, double to_m, std::uint32_t goal_id) {
   PlanMessage m;
   m.plan_id = plan_id;
   m.decided_at_ns = decided_at;
   m.piece_count = 1;
   m.pieces[0].start_ns = start;
   m.pieces[0].goal_id = goal_id;
-  EXPECT_EQ(core::DepthPlan::compute(v.model, v.time_optimal, v.trajectory, {0.0, from_m, 0.0}, to_m,
-                                     m.pieces[0].plan),
+  EXPECT_EQ(core::DepthPlan::compute(v.model, v.time_optimal, v.trajectory, {0.0, from_m, 0.0},
+                                     to_m, m.pieces[0].plan),
             core::PlanError::Ok);
   return m;
 }
@@ -180,7 +180,8 @@ TEST(ControllerCore, TheReferenceIsTheLatestStartedDecisionProperty) {
       z = to;
       t = start + static_cast<Nanos>(1 + rng() % 300) * 10'000'000;
       const Nanos probe = decided + static_cast<Nanos>(rng() % 400) * 10'000'000;
-      if (probe < sent.back().pieces[0].start_ns) continue;  // only after the newest start: prune-safe
+      if (probe < sent.back().pieces[0].start_ns)
+        continue;  // only after the newest start: prune-safe
       const auto cmd = c.on_state(at(probe, z));
       const PlanPiece& expect = sent.back().pieces[0];
       const core::Setpoint r = expect.evaluate(probe);

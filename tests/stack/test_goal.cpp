@@ -20,7 +20,10 @@ TEST(StackGoals, BadGoalsAreRejectedWithReasonAndBehaviourKept) {
   ASSERT_TRUE(L.gen.on_goal(Goal{1, 5.0, GoalKind::TimeOptimal, 0, 0}, nullptr).empty());
   for (int i = 0; i < 100; ++i) L.step();
   const StateSample s = L.state();
-  struct Bad { Goal g; const char* needle; };
+  struct Bad {
+    Goal g;
+    const char* needle;
+  };
   const Bad bad[] = {
       {{2, NAN, GoalKind::TimeOptimal, 0, 0}, "finite"},
       {{3, INFINITY, GoalKind::TimeOptimal, 0, 0}, "finite"},

@@ -6,7 +6,9 @@
 using namespace uuv::stack;
 
 namespace {
-Goal goal(std::uint32_t id, Nanos stamp) { return Goal{id, 5.0, GoalKind::TimeOptimal, 0, stamp, id}; }
+Goal goal(std::uint32_t id, Nanos stamp) {
+  return Goal{id, 5.0, GoalKind::TimeOptimal, 0, stamp, id};
+}
 }  // namespace
 
 TEST(GoalSchedule, RealtimePassesEveryGoalAtOnce) {
@@ -35,7 +37,8 @@ TEST(GoalSchedule, FirstGoalAtOnceAndALateGoalIsCounted) {
   GoalSchedule s(500'000'000);
   EXPECT_TRUE(s.push(goal(1, 0), std::nullopt));  // decided before any state
   EXPECT_TRUE(s.pop_immediate());
-  EXPECT_FALSE(s.push(goal(2, 1'000'000'000), Nanos{1'600'000'000}));  // generator already past 1.5 s
+  EXPECT_FALSE(
+      s.push(goal(2, 1'000'000'000), Nanos{1'600'000'000}));  // generator already past 1.5 s
   EXPECT_EQ(s.late(), 1u);
   EXPECT_TRUE(s.pop_due(1'610'000'000));  // the next state
 }

@@ -1,4 +1,5 @@
-// uuv/stack/mission_sequencer.hpp (with the in-process lockstep loop of stack_loop.hpp where a plant is needed).
+// uuv/stack/mission_sequencer.hpp (with the in-process lockstep loop of stack_loop.hpp where a
+// plant is needed).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -35,10 +36,12 @@ TEST(StackMission, SequencesLegsAndReports) {
     for (const auto& st : L.statuses) m.on_status(st);
     L.deliver();
     const auto c = L.ctl.on_state(s);
-    if (c.has_reference) m.on_setpoint(setpoint_observation(c, s, L.k + 1));  // the controller's observation
+    if (c.has_reference)
+      m.on_setpoint(setpoint_observation(c, s, L.k + 1));  // the controller's observation
     m.on_state(s);
     m.on_command(c.heave_force_n, s.stamp_ns);
-    L.x = L.plant.step_rk4(static_cast<double>(L.k) * L.dt, L.x, L.plant.clip(c.heave_force_n), L.dt);
+    L.x =
+        L.plant.step_rk4(static_cast<double>(L.k) * L.dt, L.x, L.plant.clip(c.heave_force_n), L.dt);
     ++L.k;
   }
   ASSERT_EQ(m.outcome(), MissionSequencer::Outcome::Completed) << m.progress();

@@ -1,4 +1,5 @@
-// uuv/stack/trajectory_generator.hpp (with the in-process lockstep loop of stack_loop.hpp where a plant is needed).
+// uuv/stack/trajectory_generator.hpp (with the in-process lockstep loop of stack_loop.hpp where a
+// plant is needed).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -34,7 +35,8 @@ TEST(StackLockstep, ReproducesCoreSimulation) {
   double worst = 0;
   for (std::size_t i = 0; i < ref.size(); ++i) {
     const StateSample s = L.state();
-    worst = std::max({worst, std::fabs(s.depth_m - ref[i].depth_m), std::fabs(s.velocity_mps - ref[i].velocity_mps)});
+    worst = std::max({worst, std::fabs(s.depth_m - ref[i].depth_m),
+                      std::fabs(s.velocity_mps - ref[i].velocity_mps)});
     const auto c = L.step();
     ASSERT_EQ(c.mode, ControlMode::Tracking) << "k=" << i;
     worst = std::max(worst, std::fabs(c.heave_force_n - ref[i].control.thrust_n));
@@ -116,7 +118,8 @@ TEST(StackGenerator, AGoalWhileTrackingStartsFromTheReferenceAfterItsDelay) {
   const Nanos T = 10'000'000;
   for (const double off : {0.003, 0.05}) {
     for (const double ref_m : {0.02, 0.0}) {
-      SCOPED_TRACE("offset " + std::to_string(off) + " m, reference_start " + std::to_string(ref_m) + " m");
+      SCOPED_TRACE("offset " + std::to_string(off) + " m, reference_start " +
+                   std::to_string(ref_m) + " m");
       TrajectoryGeneratorCore::Options o = uuv::stack::testing::loop_options(T);
       o.reference_start_m = ref_m;
       o.reference_start_delay_ns = 2 * T;
@@ -153,7 +156,8 @@ TEST(StackGenerator, AGoalWhileTrackingStartsFromTheReferenceAfterItsDelay) {
         EXPECT_EQ(m.pieces[1].goal_id, 2u);
         EXPECT_EQ(m.pieces[1].start_ns, t + 2 * T);
         EXPECT_DOUBLE_EQ(gen.reference(t + T).depth_m, 4.0);
-        EXPECT_GT(gen.reference(t + 2 * T).accel_mps2, 0.5);  // the time-optimal start: full thrust down
+        EXPECT_GT(gen.reference(t + 2 * T).accel_mps2,
+                  0.5);  // the time-optimal start: full thrust down
       } else {
         EXPECT_EQ(gen.plan_start_ns(), t);
         EXPECT_NEAR(gen.plan()->evaluate(0).depth_m, 4.0 + off, 1e-12);  // from the estimate
@@ -195,7 +199,8 @@ TEST(StackGenerator, TheWatermarkBoundsEveryLaterDecision) {
     gen.on_state(s, st);
     if (gen.plan_id() != seen) {
       seen = gen.plan_id();
-      EXPECT_GT(gen.plan_message().newest().start_ns, watermark) << "decision " << seen << " at t = " << to_s(t);
+      EXPECT_GT(gen.plan_message().newest().start_ns, watermark)
+          << "decision " << seen << " at t = " << to_s(t);
       EXPECT_EQ(gen.plan_message().newest().start_ns, t + 10 * T);
     }
     watermark = gen.decided_through(t);

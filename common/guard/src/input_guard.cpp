@@ -37,13 +37,20 @@ Verdict finish(Counters& c, const Verdict& v) noexcept {
 
 const char* to_string(Reason r) noexcept {
   switch (r) {
-    case Reason::kNonFinite: return "non_finite";
-    case Reason::kEnvelope: return "envelope";
-    case Reason::kSequence: return "sequence";
-    case Reason::kStale: return "stale";
-    case Reason::kFuture: return "future";
-    case Reason::kInnovation: return "innovation";
-    case Reason::kCount: break;
+    case Reason::kNonFinite:
+      return "non_finite";
+    case Reason::kEnvelope:
+      return "envelope";
+    case Reason::kSequence:
+      return "sequence";
+    case Reason::kStale:
+      return "stale";
+    case Reason::kFuture:
+      return "future";
+    case Reason::kInnovation:
+      return "innovation";
+    case Reason::kCount:
+      break;
   }
   return "unknown";
 }
@@ -113,8 +120,7 @@ Verdict WriterTable::check(const WriterId& w, std::uint64_t seq, Nanos stamp_ns,
   const Nanos silent = now_ns - r.last_heard_ns;
   r.last_heard_ns = std::max(r.last_heard_ns, now_ns);
   if (!r.has_accepted) return {};
-  const bool out_of_order =
-      seq <= r.last_seq || stamp_ns < r.last_stamp_ns - back_window_ns;
+  const bool out_of_order = seq <= r.last_seq || stamp_ns < r.last_stamp_ns - back_window_ns;
   if (!out_of_order) return {};
   if (silent >= restart_after_ns) {
     // Restarted writer (same GUID, seq from 1 again, or its clock reset): forget its history.
@@ -124,8 +130,10 @@ Verdict WriterTable::check(const WriterId& w, std::uint64_t seq, Nanos stamp_ns,
     ++restarts_;
     return {};
   }
-  if (seq == r.last_seq) return reject(Reason::kSequence, "seq repeats this writer's last accepted seq (duplicate)");
-  if (seq < r.last_seq) return reject(Reason::kSequence, "seq went back for this writer (replayed or reordered)");
+  if (seq == r.last_seq)
+    return reject(Reason::kSequence, "seq repeats this writer's last accepted seq (duplicate)");
+  if (seq < r.last_seq)
+    return reject(Reason::kSequence, "seq went back for this writer (replayed or reordered)");
   return reject(Reason::kSequence, "stamp_ns went back for this writer (time travel)");
 }
 
@@ -174,7 +182,8 @@ Verdict StateGuard::check_values(const stack::StateSample& s) noexcept {
   return {};
 }
 
-Verdict StateGuard::check_order(const stack::StateSample& s, const WriterId& w, Nanos now_ns) noexcept {
+Verdict StateGuard::check_order(const stack::StateSample& s, const WriterId& w,
+                                Nanos now_ns) noexcept {
   // 3. per-writer order.
   Verdict v = writers_.check(w, s.seq, s.stamp_ns, 0, time_.restart_after(), now_ns);
   if (!v.ok) return finish(counters_, v);
@@ -184,17 +193,24 @@ Verdict StateGuard::check_order(const stack::StateSample& s, const WriterId& w, 
   if (!v.ok) return finish(counters_, v);
   // 6. innovation against the last accepted state; a track without an accepted state for
   // max_age is stale and re-acquired by this sample.
-  const bool track_fresh = track_ && now_ns - t0_ <= time_.max_age_ns && s.stamp_ns - t0_ <= time_.max_age_ns;
+  const bool track_fresh =
+      track_ && now_ns - t0_ <= time_.max_age_ns && s.stamp_ns - t0_ <= time_.max_age_ns;
   if (gate_.enabled && track_fresh) {
     const double dt = stack::to_s(s.stamp_ns - t0_);
     const double adt = std::fabs(dt);
     const double A = env_.max_accel_mps2;
     const double z_pred = z0_ + v0_ * dt;  // kinematic prediction, |z''| <= A (Eq. 9/88)
-    const double z_win = gate_.position_tolerance_m + gate_.velocity_tolerance_mps * adt + 0.5 * A * adt * adt;
+    const double z_win =
+        gate_.position_tolerance_m + gate_.velocity_tolerance_mps * adt + 0.5 * A * adt * adt;
     if (std::fabs(s.depth_m - z_pred) > z_win)
-      return finish(counters_, reject(Reason::kInnovation, "depth_m disagrees with the prediction from the last accepted state"));
+      return finish(counters_,
+                    reject(Reason::kInnovation,
+                           "depth_m disagrees with the prediction from the last accepted state"));
     if (std::fabs(s.velocity_mps - v0_) > gate_.velocity_tolerance_mps + A * adt)
-      return finish(counters_, reject(Reason::kInnovation, "velocity_mps disagrees with the prediction from the last accepted state"));
+      return finish(
+          counters_,
+          reject(Reason::kInnovation,
+                 "velocity_mps disagrees with the prediction from the last accepted state"));
   }
   if (!track_fresh) ++acquisitions_;
   writers_.accept(w, s.seq, s.stamp_ns);
@@ -211,7 +227,8 @@ Verdict StateGuard::check_order(const stack::StateSample& s, const WriterId& w, 
 
 // ---- SetpointGuard -----------------------------------------------------------------------
 
-Verdict SetpointGuard::check(const stack::SetpointSample& s, const WriterId& w, Nanos now_ns) noexcept {
+Verdict SetpointGuard::check(const stack::SetpointSample& s, const WriterId& w,
+                             Nanos now_ns) noexcept {
   const Verdict v = check_values(s);
   if (!v.ok) {
     writers_.heard(w, now_ns);
@@ -241,10 +258,12 @@ Verdict SetpointGuard::check_values(const stack::SetpointSample& s) noexcept {
   return {};
 }
 
-Verdict SetpointGuard::check_order(const stack::SetpointSample& s, const WriterId& w, Nanos now_ns) noexcept {
+Verdict SetpointGuard::check_order(const stack::SetpointSample& s, const WriterId& w,
+                                   Nanos now_ns) noexcept {
   Verdict v = writers_.check(w, s.seq, s.stamp_ns, lead_ns_, time_.restart_after(), now_ns);
   if (!v.ok) return finish(counters_, v);
-  v = check_time(time_, s.stamp_ns, now_ns, lead_ns_, "stamp_ns older than max_age (stale setpoint)",
+  v = check_time(time_, s.stamp_ns, now_ns, lead_ns_,
+                 "stamp_ns older than max_age (stale setpoint)",
                  "stamp_ns later than now + lead + max_future (setpoint from the future)");
   if (!v.ok) return finish(counters_, v);
   writers_.accept(w, s.seq, s.stamp_ns);
@@ -253,7 +272,8 @@ Verdict SetpointGuard::check_order(const stack::SetpointSample& s, const WriterI
 
 // ---- CommandGuard ------------------------------------------------------------------------
 
-Verdict CommandGuard::check(const stack::ThrustSample& c, const WriterId& w, Nanos now_ns) noexcept {
+Verdict CommandGuard::check(const stack::ThrustSample& c, const WriterId& w,
+                            Nanos now_ns) noexcept {
   const Verdict v = check_values(c);
   if (!v.ok) {
     writers_.heard(w, now_ns);
@@ -272,7 +292,8 @@ Verdict CommandGuard::check_values(const stack::ThrustSample& c) noexcept {
   return {};
 }
 
-Verdict CommandGuard::check_order(const stack::ThrustSample& c, const WriterId& w, Nanos now_ns) noexcept {
+Verdict CommandGuard::check_order(const stack::ThrustSample& c, const WriterId& w,
+                                  Nanos now_ns) noexcept {
   Verdict v = writers_.check(w, c.seq, c.stamp_ns, 0, time_.restart_after(), now_ns);
   if (!v.ok) return finish(counters_, v);
   v = check_time(time_, c.stamp_ns, now_ns, 0, "stamp_ns older than max_age (stale command)",
@@ -307,14 +328,18 @@ const char* check_plan(const Envelope& env, const stack::PlanMessage& p) noexcep
   for (int i = 0; i < p.piece_count; ++i) {
     const core::DepthPlan& plan = p.pieces[static_cast<std::size_t>(i)].plan;
     const double target = plan.target();
-    if (target < env.min_depth_m || target > env.max_depth_m) return "pieces[].target_depth_m outside the depth envelope";
+    if (target < env.min_depth_m || target > env.max_depth_m)
+      return "pieces[].target_depth_m outside the depth envelope";
     for (int j = 0; j < plan.segment_count(); ++j) {
       const core::Arc& a = plan.segment(j);
       if (a.z_start_m < env.min_depth_m || a.z_start_m > env.max_depth_m)
         return "pieces[].arcs[].z_start_m outside the depth envelope";
-      const double low = env.force_low_n - Envelope::kForceTolerance * std::max(1.0, std::fabs(env.force_low_n));
-      const double high = env.force_high_n + Envelope::kForceTolerance * std::max(1.0, std::fabs(env.force_high_n));
-      if (a.thrust_n < low || a.thrust_n > high) return "pieces[].arcs[].thrust_n outside thrust.limits";
+      const double low =
+          env.force_low_n - Envelope::kForceTolerance * std::max(1.0, std::fabs(env.force_low_n));
+      const double high =
+          env.force_high_n + Envelope::kForceTolerance * std::max(1.0, std::fabs(env.force_high_n));
+      if (a.thrust_n < low || a.thrust_n > high)
+        return "pieces[].arcs[].thrust_n outside thrust.limits";
     }
   }
   return nullptr;

@@ -13,7 +13,8 @@ ControllerCore::Command ControllerCore::on_state(const StateSample& s) {
   Command c;
   if (reference_.empty()) return c;  // IDLE: never had a plan, no thrust
   if (generator_lost_ && on_loss_ == GeneratorLoss::Surface) {
-    c.mode = ControlMode::FailsafeNoSetpoint;  // neutral: the positive net buoyancy floats the vehicle up
+    c.mode = ControlMode::FailsafeNoSetpoint;  // neutral: the positive net buoyancy floats the
+                                               // vehicle up
     return c;
   }
   reference_.prune(s.stamp_ns);

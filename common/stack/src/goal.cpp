@@ -22,12 +22,14 @@ std::string check_goal(const core::VehicleParams& v, const Goal& g) {
     return os.str();
   }
   if (g.depth_m > v.max_depth_m) {
-    os << "depth_m " << g.depth_m << " is beyond the configured maximum depth "
-       << v.max_depth_m << " m (operation.max_depth)";
+    os << "depth_m " << g.depth_m << " is beyond the configured maximum depth " << v.max_depth_m
+       << " m (operation.max_depth)";
     return os.str();
   }
-  if (g.kind == GoalKind::TimedArrival && !(std::isfinite(g.arrival_time_s) && g.arrival_time_s > 0)) {
-    os << "arrival_time_s must be a finite number > 0 for a timed arrival (got " << g.arrival_time_s << ")";
+  if (g.kind == GoalKind::TimedArrival &&
+      !(std::isfinite(g.arrival_time_s) && g.arrival_time_s > 0)) {
+    os << "arrival_time_s must be a finite number > 0 for a timed arrival (got " << g.arrival_time_s
+       << ")";
     return os.str();
   }
   return {};

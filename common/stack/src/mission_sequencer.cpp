@@ -60,7 +60,8 @@ void MissionSequencer::on_status(const GoalStatusUpdate& s) {
   }
 }
 
-std::optional<double> MissionSequencer::tracking_error(const StateSample& s, std::uint32_t goal) const {
+std::optional<double> MissionSequencer::tracking_error(const StateSample& s,
+                                                       std::uint32_t goal) const {
   const SetpointSample *lo = nullptr, *hi = nullptr;
   for (const auto& sp : sp_ring_) {
     if (sp.goal_id != goal || sp.stamp_ns == 0) continue;
@@ -72,7 +73,8 @@ std::optional<double> MissionSequencer::tracking_error(const StateSample& s, std
   // generator's grid: z_d at the state's stamp from the nearer bracketing setpoint,
   // z_d + v_d dt + a_d dt^2 / 2 (dt <= half a period: the error of this is below 0.1 mm even
   // across a bang-bang switch of Plan I/II). An exact stamp match is dt = 0.
-  const SetpointSample& n = (lo != nullptr && s.stamp_ns - lo->stamp_ns <= hi->stamp_ns - s.stamp_ns) ? *lo : *hi;
+  const SetpointSample& n =
+      (lo != nullptr && s.stamp_ns - lo->stamp_ns <= hi->stamp_ns - s.stamp_ns) ? *lo : *hi;
   const double dt = to_s(s.stamp_ns - n.stamp_ns);
   const double zd = n.sp.depth_m + n.sp.velocity_mps * dt + 0.5 * n.sp.accel_mps2 * dt * dt;
   return std::fabs(s.depth_m - zd);
@@ -117,14 +119,16 @@ void MissionSequencer::on_state(const StateSample& s) {
   r.kind = l.mode;
   if (!accepted_) return;
   if (had && last_cmd_ && s.stamp_ns > prev.stamp_ns)
-    r.energy_j += core::thruster_power_w(energy_, last_cmd_->first) * to_s(s.stamp_ns - prev.stamp_ns);
+    r.energy_j +=
+        core::thruster_power_w(energy_, last_cmd_->first) * to_s(s.stamp_ns - prev.stamp_ns);
   if (s.stamp_ns >= plan_start_) {
     ++r.states;
     if (const auto e = tracking_error(s, goal_id(leg_))) {
       add_error(leg_, *e);
     } else {
       err_pending_.emplace_back(s, leg_);
-      if (err_pending_.size() > sp_ring_.size()) err_pending_.pop_front();  // never matched: not counted
+      if (err_pending_.size() > sp_ring_.size())
+        err_pending_.pop_front();  // never matched: not counted
     }
   }
   // Arrival: within the depth tolerance and at rest (|v| <= settle velocity); the hold then
@@ -147,8 +151,9 @@ void MissionSequencer::on_state(const StateSample& s) {
   }
   if (to_s(s.stamp_ns - planned_arrival_) > l.timeout_s) {
     std::ostringstream os;
-    os << "leg " << leg_ + 1 << " not reached: " << l.timeout_s << " s past the planned arrival, depth "
-       << s.depth_m << " m, target " << l.depth_m << " +- " << l.tolerance_m << " m";
+    os << "leg " << leg_ + 1 << " not reached: " << l.timeout_s
+       << " s past the planned arrival, depth " << s.depth_m << " m, target " << l.depth_m << " +- "
+       << l.tolerance_m << " m";
     fail(os.str());
   }
 }
@@ -161,8 +166,8 @@ std::string MissionSequencer::progress() const {
   const char* phase = !accepted_ ? "waiting for the generator" : (!reached_ ? "moving" : "holding");
   // No "z = nan m" before the first state: consumers parse the depth out of "z = X m".
   if (have_state_)
-    std::snprintf(buf, sizeof buf, "leg %zu/%zu -> %.2f m %s: %s, z = %.3f m", leg_ + 1, legs_.size(),
-                  l.depth_m, to_string(l.mode), phase, last_state_.depth_m);
+    std::snprintf(buf, sizeof buf, "leg %zu/%zu -> %.2f m %s: %s, z = %.3f m", leg_ + 1,
+                  legs_.size(), l.depth_m, to_string(l.mode), phase, last_state_.depth_m);
   else
     std::snprintf(buf, sizeof buf, "leg %zu/%zu -> %.2f m %s: %s, no vehicle state yet", leg_ + 1,
                   legs_.size(), l.depth_m, to_string(l.mode), phase);
@@ -177,13 +182,15 @@ void CommandInterleaver::before_state(Nanos stamp_ns, MissionSequencer& seq) {
 }
 
 void CommandInterleaver::after_states(Nanos latest_ns, MissionSequencer& seq) {
-  while (!pending_.empty() && (pending_.front().state_stamp_ns <= latest_ns || pending_.size() > max_)) {
+  while (!pending_.empty() &&
+         (pending_.front().state_stamp_ns <= latest_ns || pending_.size() > max_)) {
     seq.on_command(pending_.front().heave_force_n, pending_.front().stamp_ns);
     pending_.pop_front();
   }
 }
 
-std::string format_leg_table(const std::vector<MissionLegSpec>& legs, const std::vector<LegReport>& reps) {
+std::string format_leg_table(const std::vector<MissionLegSpec>& legs,
+                             const std::vector<LegReport>& reps) {
   auto num = [](double v, const char* fmt) {
     char b[32];
     if (!std::isfinite(v)) return std::string("-");
@@ -191,8 +198,9 @@ std::string format_leg_table(const std::vector<MissionLegSpec>& legs, const std:
     return std::string(b);
   };
   char line[256];
-  std::snprintf(line, sizeof line, "%-4s %11s  %-14s %12s %11s %21s %18s %11s\n", "leg", "target [m]", "mode",
-                "planned [s]", "actual [s]", "max |depth err| [mm]", "thrust range [N]", "energy [J]");
+  std::snprintf(line, sizeof line, "%-4s %11s  %-14s %12s %11s %21s %18s %11s\n", "leg",
+                "target [m]", "mode", "planned [s]", "actual [s]", "max |depth err| [mm]",
+                "thrust range [N]", "energy [J]");
   std::string out = line;
   double total_e = 0;
   for (std::size_t i = 0; i < legs.size() && i < reps.size(); ++i) {
@@ -200,9 +208,10 @@ std::string format_leg_table(const std::vector<MissionLegSpec>& legs, const std:
     const std::string range = std::isfinite(r.u_min_n) && std::isfinite(r.u_max_n)
                                   ? num(r.u_min_n, "%.1f") + " .. " + num(r.u_max_n, "%.1f")
                                   : "-";
-    std::snprintf(line, sizeof line, "%-4zu %11.2f  %-14s %12s %11s %21s %18s %11s\n", i + 1, legs[i].depth_m,
-                  to_string(legs[i].mode), num(r.planned_s, "%.2f").c_str(), num(r.actual_s, "%.2f").c_str(),
-                  num(1e3 * r.max_depth_err_m, "%.1f").c_str(), range.c_str(), num(r.energy_j, "%.1f").c_str());
+    std::snprintf(line, sizeof line, "%-4zu %11.2f  %-14s %12s %11s %21s %18s %11s\n", i + 1,
+                  legs[i].depth_m, to_string(legs[i].mode), num(r.planned_s, "%.2f").c_str(),
+                  num(r.actual_s, "%.2f").c_str(), num(1e3 * r.max_depth_err_m, "%.1f").c_str(),
+                  range.c_str(), num(r.energy_j, "%.1f").c_str());
     out += line;
     total_e += r.energy_j;
   }

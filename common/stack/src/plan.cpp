@@ -4,7 +4,8 @@ namespace uuv::stack {
 
 bool Reference::merge(const PlanMessage& m) {
   if (m.piece_count < 1) return false;
-  const bool later = m.decided_at_ns > decided_at_ns_ || (m.decided_at_ns == decided_at_ns_ && m.plan_id > plan_id_);
+  const bool later = m.decided_at_ns > decided_at_ns_ ||
+                     (m.decided_at_ns == decided_at_ns_ && m.plan_id > plan_id_);
   if (count_ > 0 && !later) return false;
   plan_id_ = m.plan_id;
   decided_at_ns_ = m.decided_at_ns;

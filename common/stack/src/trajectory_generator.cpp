@@ -10,7 +10,8 @@
 
 namespace uuv::stack {
 
-GoalStatusUpdate TrajectoryGeneratorCore::status(const Goal& g, GoalState st, std::string reason) const {
+GoalStatusUpdate TrajectoryGeneratorCore::status(const Goal& g, GoalState st,
+                                                 std::string reason) const {
   GoalStatusUpdate u;
   u.goal_id = g.id;
   u.state = st;
@@ -24,9 +25,11 @@ GoalStatusUpdate TrajectoryGeneratorCore::status(const Goal& g, GoalState st, st
   return u;
 }
 
-std::vector<GoalStatusUpdate> TrajectoryGeneratorCore::on_goal(const Goal& g, const StateSample* latest) {
+std::vector<GoalStatusUpdate> TrajectoryGeneratorCore::on_goal(const Goal& g,
+                                                               const StateSample* latest) {
   std::vector<GoalStatusUpdate> out;
-  if ((active_ && active_->id == g.id) || (pending_ && pending_->id == g.id) || last_rejected_ == g.id)
+  if ((active_ && active_->id == g.id) || (pending_ && pending_->id == g.id) ||
+      last_rejected_ == g.id)
     return out;  // re-delivery of what we already handle
   if (const std::string why = check_goal(v_, g); !why.empty()) {
     last_rejected_ = g.id;
@@ -53,8 +56,9 @@ void TrajectoryGeneratorCore::start_plan(const Goal& g, const StateSample& s,
   // reference at that time. Otherwise (no plan yet, a replan, off the reference): from the
   // measured state, state_start_delay_ns later.
   StateSample from = s;
-  const bool on_reference = !replan && active_ && o_.reference_start_m > 0 &&
-                            std::fabs(s.depth_m - reference(s.stamp_ns).depth_m) <= o_.reference_start_m;
+  const bool on_reference =
+      !replan && active_ && o_.reference_start_m > 0 &&
+      std::fabs(s.depth_m - reference(s.stamp_ns).depth_m) <= o_.reference_start_m;
   if (on_reference) {
     from.stamp_ns = s.stamp_ns + o_.reference_start_delay_ns;
     const core::Setpoint r = reference(from.stamp_ns);
@@ -80,7 +84,9 @@ void TrajectoryGeneratorCore::start_plan(const Goal& g, const StateSample& s,
   }
   if (!replan && !(active_ && active_->id == g.id)) goal_accept_ns_ = s.stamp_ns;
   const bool preempt = active_ && active_->id != g.id && !reached_;
-  if (preempt) out.push_back(status(*active_, GoalState::Aborted, "preempted by goal " + std::to_string(g.id)));
+  if (preempt)
+    out.push_back(
+        status(*active_, GoalState::Aborted, "preempted by goal " + std::to_string(g.id)));
   if (active_ && from.stamp_ns > s.stamp_ns) {  // the active plan runs on until the new one starts
     prev_ = active_;
     prev_plan_ = plan_;
@@ -150,18 +156,19 @@ std::string GoalStatusLog::add(const GoalStatusUpdate& u, double z) {
   switch (u.state) {
     case GoalState::Rejected:
       ++rejected;
-      std::snprintf(b, sizeof b, "goal %u rejected (%g m %s): %s", u.goal_id, u.target_depth_m, to_string(u.kind),
-                    u.reason.c_str());
+      std::snprintf(b, sizeof b, "goal %u rejected (%g m %s): %s", u.goal_id, u.target_depth_m,
+                    to_string(u.kind), u.reason.c_str());
       break;
     case GoalState::Accepted:
       ++accepted;
-      std::snprintf(b, sizeof b, "goal %u accepted: %g m %s, plan %.3f s from z = %.3f m", u.goal_id,
-                    u.target_depth_m, to_string(u.kind), planned, z);
+      std::snprintf(b, sizeof b, "goal %u accepted: %g m %s, plan %.3f s from z = %.3f m",
+                    u.goal_id, u.target_depth_m, to_string(u.kind), planned, z);
       break;
     case GoalState::Active:
       if (u.reason.empty()) break;  // "replanned from the current state"
       ++replans;
-      std::snprintf(b, sizeof b, "goal %u %s: z = %.3f m, new plan %.3f s", u.goal_id, u.reason.c_str(), z, planned);
+      std::snprintf(b, sizeof b, "goal %u %s: z = %.3f m, new plan %.3f s", u.goal_id,
+                    u.reason.c_str(), z, planned);
       break;
     case GoalState::Reached:
       ++reached;

@@ -10,8 +10,8 @@ namespace uuv::service {
 std::string apply_realtime(int priority) {
   const int lo = sched_get_priority_min(SCHED_FIFO), hi = sched_get_priority_max(SCHED_FIFO);
   if (priority < lo || priority > hi) {
-    return "SCHED_FIFO priority " + std::to_string(priority) + " is outside " +
-           std::to_string(lo) + ".." + std::to_string(hi);
+    return "SCHED_FIFO priority " + std::to_string(priority) + " is outside " + std::to_string(lo) +
+           ".." + std::to_string(hi);
   }
   sched_param sp{};
   sp.sched_priority = priority;

@@ -1,4 +1,6 @@
 // Clocks, the periodic loop, the stall detector, the endpoint rules and the report.
+#include "uuv/service/runtime.hpp"
+
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -8,7 +10,6 @@
 #include <thread>
 
 #include "uuv/dds/signals.hpp"
-#include "uuv/service/runtime.hpp"
 
 namespace uuv::service {
 
@@ -77,13 +78,15 @@ bool StallDetector::check_and_log(Nanos now_ns, spdlog::logger& log, const std::
   const double s = 1e-9 * static_cast<double>(stalled_for(now_ns));
   if (v == Verdict::Warn) log.warn("stalled for {:.1f} s: {}", s, what);
   if (v != Verdict::Fail) return false;
-  log.error("stalled for {:.1f} s (the bound is {:g} s): {}; giving up", s, 1e-9 * static_cast<double>(fail_), what);
+  log.error("stalled for {:.1f} s (the bound is {:g} s): {}; giving up", s,
+            1e-9 * static_cast<double>(fail_), what);
   return true;
 }
 
 // ---- endpoint rules -------------------------------------------------------------------------
 
-dds::EndpointOptions periodic_endpoint(const Context& ctx, dds::Role role, bool writes_in_listener) {
+dds::EndpointOptions periodic_endpoint(const Context& ctx, dds::Role role,
+                                       bool writes_in_listener) {
   dds::EndpointOptions o;
   const std::chrono::nanoseconds d(ctx.deadline_ns());
   o.deadline = d;
@@ -186,14 +189,18 @@ long resident_bytes() {
 namespace uuv::service {
 
 void SpeedMeter::on_state(Nanos stamp_ns, Nanos mono_now_ns) {
-  if (n_++ == 0) first_stamp_ = stamp_ns, first_mono_ = mono_now_ns;
+  if (n_++ == 0) {
+    first_stamp_ = stamp_ns;
+    first_mono_ = mono_now_ns;
+  }
   last_stamp_ = std::max(last_stamp_, stamp_ns);
   last_mono_ = mono_now_ns;
 }
 
 std::string SpeedMeter::text() const {
   char b[160];
-  std::snprintf(b, sizeof b, "%.2f s simulated in %.2f s wall time = %.1fx real time", sim_s(), wall_s(), speed());
+  std::snprintf(b, sizeof b, "%.2f s simulated in %.2f s wall time = %.1fx real time", sim_s(),
+                wall_s(), speed());
   return b;
 }
 

@@ -17,10 +17,13 @@ namespace uuv::service {
 
 bool stop_requested() noexcept { return dds::shutdown_requested(); }
 void request_stop() noexcept { dds::request_shutdown(); }
-bool wait_stop(std::chrono::milliseconds timeout) noexcept { return dds::wait_for_shutdown(timeout); }
+bool wait_stop(std::chrono::milliseconds timeout) noexcept {
+  return dds::wait_for_shutdown(timeout);
+}
 
 dds::ParticipantOptions participant_options(const Context& ctx) {
-  dds::ParticipantOptions o{ctx.domain_id, ctx.profiles_file, std::string(dds::kParticipantProfile), ctx.name};
+  dds::ParticipantOptions o{ctx.domain_id, ctx.profiles_file, std::string(dds::kParticipantProfile),
+                            ctx.name};
   o.security_dir = ctx.security_dir;
   o.identity = ctx.identity;
   o.ownership_strength = ctx.ownership_strength;
@@ -39,15 +42,18 @@ int run(int argc, char** argv, const std::string& name, const AddOptions& add, c
     app.add_option("--report", ctx.report_file, "JSON report (service::Report), written at exit");
   std::string dispatch = "listener";
   if ((extra & kDispatchOption) != 0u)
-    app.add_option("--dispatch", dispatch,
-                   "handle samples in the readers' DDS listeners (default: one thread hand-off less) "
-                   "or in the main loop")
+    app.add_option(
+           "--dispatch", dispatch,
+           "handle samples in the readers' DDS listeners (default: one thread hand-off less) "
+           "or in the main loop")
         ->check(CLI::IsMember({"listener", "loop"}));
   app.add_option("--domain", ctx.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--vehicle-id", ctx.vehicle_id, "vehicle id (the DDS instance key)");
   app.add_option("--vehicle", ctx.vehicle_file, "vehicle YAML file")->check(CLI::ExistingFile);
-  app.add_option("--profiles", ctx.profiles_file, "Fast DDS XML profiles file")->check(CLI::ExistingFile);
-  app.add_option("--clock", clock, "realtime | lockstep")->check(CLI::IsMember({"realtime", "lockstep"}));
+  app.add_option("--profiles", ctx.profiles_file, "Fast DDS XML profiles file")
+      ->check(CLI::ExistingFile);
+  app.add_option("--clock", clock, "realtime | lockstep")
+      ->check(CLI::IsMember({"realtime", "lockstep"}));
   app.add_option("--rate", ctx.rate_hz, "control rate [Hz]")->check(CLI::Range(0.1, 10000.0));
   app.add_option("--deadline-periods", ctx.deadline_periods,
                  "deadline of the periodic topics in control periods")
@@ -61,8 +67,9 @@ int run(int argc, char** argv, const std::string& name, const AddOptions& add, c
   app.add_option("--security", ctx.security_dir,
                  "DDS-Security keystore made by uuv_keys (default: $UUV_SECURITY; none: open)")
       ->check(CLI::ExistingDirectory);
-  app.add_option("--identity", ctx.identity,
-                 "identity in the keystore (default: $UUV_SECURITY_IDENTITY, else the service name)");
+  app.add_option(
+      "--identity", ctx.identity,
+      "identity in the keystore (default: $UUV_SECURITY_IDENTITY, else the service name)");
   app.add_option("--ownership-strength", ctx.ownership_strength,
                  "ownership strength of its uuv/thrust_command writers (default: "
                  "$UUV_OWNERSHIP_STRENGTH, else 0)")
@@ -74,9 +81,11 @@ int run(int argc, char** argv, const std::string& name, const AddOptions& add, c
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 2;
   }
-  // Defaults relative to the running executable: <exe_dir>/../share/uuv (uuv/config/default_files.hpp).
-  if (std::string why; !config::resolve_default(ctx.vehicle_file, "vehicles/seamor.yaml", "--vehicle", why) ||
-                       !config::resolve_default(ctx.profiles_file, "dds/profiles.xml", "--profiles", why)) {
+  // Defaults relative to the running executable: <exe_dir>/../share/uuv
+  // (uuv/config/default_files.hpp).
+  if (std::string why;
+      !config::resolve_default(ctx.vehicle_file, "vehicles/seamor.yaml", "--vehicle", why) ||
+      !config::resolve_default(ctx.profiles_file, "dds/profiles.xml", "--profiles", why)) {
     std::fprintf(stderr, "%s: %s\n", name.c_str(), why.c_str());
     return 2;
   }
@@ -112,7 +121,9 @@ int run(int argc, char** argv, const std::string& name, const AddOptions& add, c
     // them, so a pending or later signal always reaches the handler (clean exit, outputs
     // written) instead of staying blocked for good. Every service, not only the sensor.
     sigset_t stop;
-    sigemptyset(&stop), sigaddset(&stop, SIGINT), sigaddset(&stop, SIGTERM);
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
     pthread_sigmask(SIG_UNBLOCK, &stop, nullptr);
     return body(ctx);
   } catch (const config::ConfigError& e) {

@@ -1,21 +1,18 @@
 #include "uuv/dds/participant.hpp"
 
-#include "uuv/dds/security.hpp"
-
+#include <arpa/inet.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/types/TypeObjectFactory.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>
 
-#include <arpa/inet.h>
-
-#include <cstdlib>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/log/Log.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/topic/qos/TopicQos.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
-#include <fastrtps/types/TypeObjectFactory.h>
 #include <chrono>
 #include <condition_variable>
+#include <cstdlib>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/topic/qos/TopicQos.hpp>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -23,6 +20,8 @@
 #include <string>
 #include <thread>
 #include <utility>
+
+#include "uuv/dds/security.hpp"
 
 namespace uuv::dds {
 
@@ -89,8 +88,9 @@ class DiscoveryLog final : public fdds::DomainParticipantListener {
   DiscoveryLog(const DiscoveryLog&) = delete;
   DiscoveryLog& operator=(const DiscoveryLog&) = delete;
 
-  void on_participant_discovery(fdds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using S = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
     const std::string name = info.info.m_participantName.to_string();
     const std::string guid = prefix(info.info.m_guid.guidPrefix);
@@ -108,7 +108,8 @@ class DiscoveryLog final : public fdds::DomainParticipantListener {
         spdlog::info("uuv::dds: '{}' discovered participant '{}' ({})", self_, name, guid);
         break;
       case S::DROPPED_PARTICIPANT:
-        spdlog::warn("uuv::dds: '{}' dropped participant '{}' ({}): its lease expired", self_, name, guid);
+        spdlog::warn("uuv::dds: '{}' dropped participant '{}' ({}): its lease expired", self_, name,
+                     guid);
         break;
       case S::REMOVED_PARTICIPANT:
         spdlog::info("uuv::dds: '{}' removed participant '{}' ({}): it left", self_, name, guid);
@@ -118,8 +119,9 @@ class DiscoveryLog final : public fdds::DomainParticipantListener {
     }
   }
 
-  void onParticipantAuthentication(fdds::DomainParticipant*,
-                                   eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+  void onParticipantAuthentication(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     const std::string guid = prefix(info.guid.guidPrefix);
     std::string name;
     {
@@ -128,10 +130,12 @@ class DiscoveryLog final : public fdds::DomainParticipantListener {
       if (it != names_.end()) name = it->second;
       pending_.erase(guid);
     }
-    if (info.status == eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
+    if (info.status ==
+        eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHORIZED_PARTICIPANT) {
       spdlog::info("uuv::dds: '{}' authenticated participant '{}' ({})", self_, name, guid);
     } else {
-      spdlog::warn("uuv::dds: '{}' refused participant '{}' ({}): authentication failed", self_, name, guid);
+      spdlog::warn("uuv::dds: '{}' refused participant '{}' ({}): authentication failed", self_,
+                   name, guid);
     }
   }
 
@@ -150,9 +154,11 @@ class DiscoveryLog final : public fdds::DomainParticipantListener {
           ++it;
           continue;
         }
-        spdlog::warn("uuv::dds: '{}' discovered participant '{}' ({}) {} s ago and has not authenticated it: a "
-                     "DDS-Security handshake that does not complete (Fast DDS 2.9.1; README: Security)",
-                     self_, names_[it->first], it->first, kStallWarnS);
+        spdlog::warn(
+            "uuv::dds: '{}' discovered participant '{}' ({}) {} s ago and has not authenticated "
+            "it: a "
+            "DDS-Security handshake that does not complete (Fast DDS 2.9.1; README: Security)",
+            self_, names_[it->first], it->first, kStallWarnS);
         it = pending_.erase(it);  // once per peer
       }
     }
@@ -205,8 +211,9 @@ void use_unicast_discovery(fdds::DomainParticipantQos& qos) {
     if (peer.empty()) continue;
     in_addr addr{};
     if (inet_pton(AF_INET, peer.c_str(), &addr) != 1) {
-      throw std::runtime_error(std::string("uuv::dds: $") + kPeersEnvVar + "='" + extra + "': '" + peer +
-                               "' is not an IPv4 address (comma-separated list of the other computers)");
+      throw std::runtime_error(
+          std::string("uuv::dds: $") + kPeersEnvVar + "='" + extra + "': '" + peer +
+          "' is not an IPv4 address (comma-separated list of the other computers)");
     }
     peers.push_back(peer);
   }
@@ -233,7 +240,9 @@ void use_unicast_discovery(fdds::DomainParticipantQos& qos) {
     transport.user_transports.push_back(u);
     transport.use_builtin_transports = false;
   }
-  spdlog::info("uuv::dds: unicast discovery: peers {} (participant ids 0..{}), no multicast", extra.empty() ? std::string("127.0.0.1") : "127.0.0.1," + extra, kUnicastPeerIds - 1);
+  spdlog::info("uuv::dds: unicast discovery: peers {} (participant ids 0..{}), no multicast",
+               extra.empty() ? std::string("127.0.0.1") : "127.0.0.1," + extra,
+               kUnicastPeerIds - 1);
 }
 
 }  // namespace
@@ -263,7 +272,9 @@ ParticipantCore::ParticipantCore(const ParticipantOptions& options)
   // pair never matched); default: errors only (Fast DDS' default).
   if (const char* lvl = std::getenv("UUV_FASTDDS_LOG"); lvl != nullptr) {
     const std::string l(lvl);
-    fdds::Log::SetVerbosity(l == "info" ? fdds::Log::Info : l == "warning" ? fdds::Log::Warning : fdds::Log::Error);
+    fdds::Log::SetVerbosity(l == "info"      ? fdds::Log::Info
+                            : l == "warning" ? fdds::Log::Warning
+                                             : fdds::Log::Error);
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Loading the same file twice (e.g. it is also in the env variable) is a no-op in 2.9.
@@ -319,10 +330,12 @@ ParticipantCore::ParticipantCore(const ParticipantOptions& options)
                                              fdds::StatusMask::none());
   if (participant_ == nullptr) {
     throw std::runtime_error("uuv::dds: cannot create DomainParticipant " + where +
-                             (security_dir_.empty() ? std::string()
-                                                    : " with DDS-Security from " + security_dir_ +
-                                                          " (signatures / permissions rejected: run "
-                                                          "uuv_keys check " + security_dir_ + ")"));
+                             (security_dir_.empty()
+                                  ? std::string()
+                                  : " with DDS-Security from " + security_dir_ +
+                                        " (signatures / permissions rejected: run "
+                                        "uuv_keys check " +
+                                        security_dir_ + ")"));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -37,7 +37,15 @@ namespace uuv::guard {
 
 using Nanos = std::int64_t;
 
-enum class Reason : std::uint8_t { kNonFinite, kEnvelope, kSequence, kStale, kFuture, kInnovation, kCount };
+enum class Reason : std::uint8_t {
+  kNonFinite,
+  kEnvelope,
+  kSequence,
+  kStale,
+  kFuture,
+  kInnovation,
+  kCount
+};
 inline constexpr std::size_t kReasonCount = static_cast<std::size_t>(Reason::kCount);
 /// "non_finite", "envelope", "sequence", "stale", "future", "innovation" (report keys).
 const char* to_string(Reason r) noexcept;
@@ -61,7 +69,9 @@ struct Verdict {
 /// Accepted / rejected-by-reason counts of one guard (for the report's rejected_inputs).
 class Counters {
  public:
-  void add(Reason r) noexcept { ++n_[static_cast<std::size_t>(r) < kReasonCount ? static_cast<std::size_t>(r) : 0]; }
+  void add(Reason r) noexcept {
+    ++n_[static_cast<std::size_t>(r) < kReasonCount ? static_cast<std::size_t>(r) : 0];
+  }
   void add_accepted() noexcept { ++accepted_; }
   std::uint64_t count(Reason r) const noexcept {
     return static_cast<std::size_t>(r) < kReasonCount ? n_[static_cast<std::size_t>(r)] : 0;
@@ -105,10 +115,12 @@ struct Envelope {
 /// Stamp rules against the receiver's stack clock `now_ns` (realtime: the wall clock;
 /// lockstep: the stack clock, i.e. the latest accepted state's stamp).
 struct TimeRules {
-  Nanos max_age_ns = 500'000'000;      ///< stale: stamp < now - max_age
-  Nanos max_future_ns = 100'000'000;   ///< future: stamp > now + max_future
-  Nanos restart_after_ns = 0;          ///< writer silence that re-acquires it (0: = max_age_ns)
-  Nanos restart_after() const noexcept { return restart_after_ns > 0 ? restart_after_ns : max_age_ns; }
+  Nanos max_age_ns = 500'000'000;     ///< stale: stamp < now - max_age
+  Nanos max_future_ns = 100'000'000;  ///< future: stamp > now + max_future
+  Nanos restart_after_ns = 0;         ///< writer silence that re-acquires it (0: = max_age_ns)
+  Nanos restart_after() const noexcept {
+    return restart_after_ns > 0 ? restart_after_ns : max_age_ns;
+  }
 };
 
 /// Innovation gate of the state track: a kinematic prediction from the last accepted state

@@ -28,7 +28,8 @@ class ArmingGate {
     double max_depth_m = 0;
   };
 
-  ArmingGate(const Options& o, Nanos start_mono_ns) : o_(o), start_(start_mono_ns), armed_(!o.wait) {}
+  ArmingGate(const Options& o, Nanos start_mono_ns)
+      : o_(o), start_(start_mono_ns), armed_(!o.wait) {}
 
   bool waits() const { return o_.wait; }
   bool armed() const { return armed_; }
@@ -40,7 +41,9 @@ class ArmingGate {
     return true;
   }
   /// Still not armed `timeout_ns` after the start.
-  bool timed_out(Nanos now_mono_ns) const { return !armed_ && now_mono_ns - start_ >= o_.timeout_ns; }
+  bool timed_out(Nanos now_mono_ns) const {
+    return !armed_ && now_mono_ns - start_ >= o_.timeout_ns;
+  }
   /// Lockstep, not armed yet, none sent: the hold goal for state `s` (once), else nothing.
   std::optional<Goal> hold_goal(const StateSample& s) {
     if (hold_sent_ || armed_ || !o_.lockstep) return std::nullopt;

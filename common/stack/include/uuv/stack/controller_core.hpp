@@ -60,8 +60,8 @@ class ControllerCore {
 /// The ThrustCommand sample of a controller command: stamped `stamp_ns`, numbered `seq`,
 /// naming the state it answers (none for a FAILSAFE_NO_STATE command) and the
 /// uuv/depth_setpoint observation published with it (`setpoint_seq`, 0 = none).
-inline ThrustSample thrust_sample(const ControllerCore::Command& c, const StateSample* answers, Nanos stamp_ns,
-                                  std::uint64_t seq, std::uint64_t setpoint_seq) {
+inline ThrustSample thrust_sample(const ControllerCore::Command& c, const StateSample* answers,
+                                  Nanos stamp_ns, std::uint64_t seq, std::uint64_t setpoint_seq) {
   ThrustSample t;
   t.stamp_ns = stamp_ns;
   t.seq = seq;

@@ -36,7 +36,8 @@ class GoalSchedule {
   }
   /// The next goal due at a state stamped `state_ns` (call until empty, in arrival order).
   std::optional<Goal> pop_due(Nanos state_ns) {
-    if (q_.empty() || (delay_ > 0 && q_.front().stamp_ns > 0 && state_ns < due(q_.front()))) return std::nullopt;
+    if (q_.empty() || (delay_ > 0 && q_.front().stamp_ns > 0 && state_ns < due(q_.front())))
+      return std::nullopt;
     Goal g = q_.front();
     q_.pop_front();
     return g;

@@ -2,9 +2,9 @@
 #pragma once
 
 #include <array>
-#include <deque>
 #include <cmath>
 #include <cstddef>
+#include <deque>
 #include <optional>
 #include <string>
 #include <utility>
@@ -28,9 +28,9 @@ struct MissionLegSpec {
 struct LegReport {
   double target_m = 0;
   GoalKind kind = GoalKind::TimeOptimal;
-  double planned_s = NAN;   ///< planned arrival (latest plan) - start of the leg's first plan
-  double actual_s = NAN;    ///< arrival (within tolerance, at rest) - start of the leg's first plan
-  double max_depth_err_m = 0;  ///< max |z - z_d| during the leg, over the err_samples states
+  double planned_s = NAN;  ///< planned arrival (latest plan) - start of the leg's first plan
+  double actual_s = NAN;   ///< arrival (within tolerance, at rest) - start of the leg's first plan
+  double max_depth_err_m = 0;   ///< max |z - z_d| during the leg, over the err_samples states
   std::size_t states = 0;       ///< states received while the leg's plan ran
   std::size_t err_samples = 0;  ///< of them, compared with the setpoint for their stamp
   double u_min_n = NAN, u_max_n = NAN;
@@ -45,7 +45,8 @@ struct LegReport {
 class MissionSequencer {
  public:
   enum class Outcome { Running, Completed, Failed };
-  MissionSequencer(std::vector<MissionLegSpec> legs, core::EnergyModel energy, std::uint32_t id_base = 1)
+  MissionSequencer(std::vector<MissionLegSpec> legs, core::EnergyModel energy,
+                   std::uint32_t id_base = 1)
       : legs_(std::move(legs)), energy_(energy), id_base_(id_base), reports_(legs_.size()) {}
 
   /// The goal to publish now (empty when finished).
@@ -76,7 +77,9 @@ class MissionSequencer {
   /// later than t yet.
   std::optional<double> tracking_error(const StateSample& s, std::uint32_t goal) const;
   void add_error(std::size_t leg, double err);
-  std::uint32_t goal_id(std::size_t leg) const { return id_base_ + static_cast<std::uint32_t>(leg); }
+  std::uint32_t goal_id(std::size_t leg) const {
+    return id_base_ + static_cast<std::uint32_t>(leg);
+  }
 
   std::vector<MissionLegSpec> legs_;
   core::EnergyModel energy_;
@@ -119,6 +122,7 @@ class CommandInterleaver {
 };
 
 /// The per-leg table printed when a mission completed (one line per leg + total energy).
-std::string format_leg_table(const std::vector<MissionLegSpec>& legs, const std::vector<LegReport>& reports);
+std::string format_leg_table(const std::vector<MissionLegSpec>& legs,
+                             const std::vector<LegReport>& reports);
 
 }  // namespace uuv::stack

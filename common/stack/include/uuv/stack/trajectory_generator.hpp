@@ -73,7 +73,8 @@ class TrajectoryGeneratorCore {
 
  private:
   GoalStatusUpdate status(const Goal& g, GoalState st, std::string reason = {}) const;
-  void start_plan(const Goal& g, const StateSample& s, std::vector<GoalStatusUpdate>& status, bool replan);
+  void start_plan(const Goal& g, const StateSample& s, std::vector<GoalStatusUpdate>& status,
+                  bool replan);
 
   core::VehicleParams v_;
   Options o_;

@@ -24,7 +24,8 @@ namespace uuv::service {
 /// the acknowledgements it waits for: a deadlock until max_blocking_time), so it keeps 4096
 /// samples per instance instead of the profile's 32; the back-pressure that bounds a lagging
 /// monitor comes from the simulator's state writer (main thread, the profile's 32).
-dds::EndpointOptions periodic_endpoint(const Context& ctx, dds::Role role, bool writes_in_listener = false);
+dds::EndpointOptions periodic_endpoint(const Context& ctx, dds::Role role,
+                                       bool writes_in_listener = false);
 
 /// Reader of a periodic stream that only MONITORS it (progress, reports, recording): no
 /// deadline requested (Fast DDS 2.9 restarts a deadline timer on every sample and wakes its
@@ -46,8 +47,9 @@ dds::EndpointOptions status_endpoint(const Context& ctx);
 /// stall, not a drop: logged and thrown (std::runtime_error -> exit 1). Realtime: logged.
 inline void write_failed(const Context& ctx, const char* topic) {
   if (ctx.clock == Clock::Lockstep)
-    throw std::runtime_error(std::string("lockstep stall: a write of ") + topic +
-                             " blocked past max_blocking_time (a matched reader stopped taking samples)");
+    throw std::runtime_error(
+        std::string("lockstep stall: a write of ") + topic +
+        " blocked past max_blocking_time (a matched reader stopped taking samples)");
   ctx.log->warn("{}: a sample was not written", topic);
 }
 
@@ -60,7 +62,9 @@ inline void write_failed(const Context& ctx, const char* topic) {
 ///    samples in order (lockstep, and everything that may wait).
 enum class Dispatch { Listener, Loop };
 /// The dispatch of the service's --dispatch option (kDispatchOption; default Listener).
-inline Dispatch dispatch(const Context& ctx) { return ctx.listener_dispatch ? Dispatch::Listener : Dispatch::Loop; }
+inline Dispatch dispatch(const Context& ctx) {
+  return ctx.listener_dispatch ? Dispatch::Listener : Dispatch::Loop;
+}
 
 /// Wakes a service's main loop when a reader got data (see dds::DataWakeup).
 using Wakeup = dds::DataWakeup;

@@ -60,8 +60,8 @@ inline guard::TimeRules time_rules(const Context& ctx) {
 
 /// Field-by-field equality of the samples a repeat is recognised by.
 inline bool same_sample(const stack::StateSample& a, const stack::StateSample& b) {
-  return a.stamp_ns == b.stamp_ns && a.seq == b.seq && a.step_k == b.step_k && a.depth_m == b.depth_m &&
-         a.velocity_mps == b.velocity_mps && a.accel_mps2 == b.accel_mps2;
+  return a.stamp_ns == b.stamp_ns && a.seq == b.seq && a.step_k == b.step_k &&
+         a.depth_m == b.depth_m && a.velocity_mps == b.velocity_mps && a.accel_mps2 == b.accel_mps2;
 }
 inline bool same_sample(const stack::SetpointSample& a, const stack::SetpointSample& b) {
   return a.stamp_ns == b.stamp_ns && a.seq == b.seq && a.goal_id == b.goal_id &&
@@ -80,7 +80,10 @@ class Guarded {
   /// reception time (realtime_guard_now); false in lockstep (stack time).
   Guarded(std::string topic, Guard g, Nanos lockstep_period_ns = 0, bool realtime = true,
           Nanos log_period_ns = 1'000'000'000)
-      : topic_(std::move(topic)), guard_(std::move(g)), step_(lockstep_period_ns), realtime_(realtime),
+      : topic_(std::move(topic)),
+        guard_(std::move(g)),
+        step_(lockstep_period_ns),
+        realtime_(realtime),
         log_(log_period_ns) {}
 
   /// Checks one sample of `meta.writer` at stack time `now_ns` (realtime: its reception time,
@@ -98,7 +101,8 @@ class Guarded {
       last_writer_seq_ = std::max(last_writer_seq_, meta.writer_seq);
       return Input::kRepeat;
     }
-    if (step_ > 0 && have_last_ && meta.writer == last_writer_ && meta.writer_seq > last_writer_seq_)
+    if (step_ > 0 && have_last_ && meta.writer == last_writer_ &&
+        meta.writer_seq > last_writer_seq_)
       now_ns = std::max(now_ns, last_.stamp_ns + (meta.writer_seq - last_writer_seq_) * step_);
     if (realtime_) now_ns = realtime_guard_now(meta, now_ns);
     const guard::Verdict v = guard_.check(s, writer_id(meta), now_ns);
@@ -112,14 +116,18 @@ class Guarded {
     if (log_.should_log(v.reason, mono_ns())) {
       // Realtime stale/future: how far the stamp is from this host's reception time. A whole
       // stream off by about the same amount is a skew of the two hosts' clocks, not a delay.
-      const bool timing = realtime_ && (v.reason == guard::Reason::kStale || v.reason == guard::Reason::kFuture);
-      log.warn("{}: rejected a sample (seq {}, t = {:.3f} s): {}: {} ({} more since the last message){}", topic_,
-               s.seq, stack::to_s(s.stamp_ns), guard::to_string(v.reason), v.detail, log_.suppressed(v.reason),
-               timing ? fmt::format("; stamp - reception = {:+.3f} s: if every sample is off by about as much, "
-                                    "the writer's clock and this host's differ (clock skew): synchronise them "
-                                    "(NTP/PTP, README: Clocks across hosts)",
-                                    stack::to_s(s.stamp_ns - now_ns))
-                      : std::string());
+      const bool timing =
+          realtime_ && (v.reason == guard::Reason::kStale || v.reason == guard::Reason::kFuture);
+      log.warn(
+          "{}: rejected a sample (seq {}, t = {:.3f} s): {}: {} ({} more since the last message){}",
+          topic_, s.seq, stack::to_s(s.stamp_ns), guard::to_string(v.reason), v.detail,
+          log_.suppressed(v.reason),
+          timing ? fmt::format(
+                       "; stamp - reception = {:+.3f} s: if every sample is off by about as much, "
+                       "the writer's clock and this host's differ (clock skew): synchronise them "
+                       "(NTP/PTP, README: Clocks across hosts)",
+                       stack::to_s(s.stamp_ns - now_ns))
+                 : std::string());
     }
     return Input::kRejected;
   }
@@ -147,10 +155,9 @@ class Guarded {
   Sample last_{};
 };
 
-using StateInput = Guarded<guard::StateGuard, stack::StateSample>;        ///< vehicle_state
+using StateInput = Guarded<guard::StateGuard, stack::StateSample>;           ///< vehicle_state
 using SetpointInput = Guarded<guard::SetpointGuard, stack::SetpointSample>;  ///< depth_setpoint
 using CommandInput = Guarded<guard::CommandGuard, stack::ThrustSample>;      ///< thrust_command
-
 
 /// A service's input guards: the envelope of its vehicle file, the stamp rules of its clock,
 /// realtime judged at reception (one place decides this from ctx, not every call site).
@@ -158,19 +165,23 @@ using CommandInput = Guarded<guard::CommandGuard, stack::ThrustSample>;      ///
 /// Guarded::check); a reader whose stream is stamped ahead (the controller's setpoints)
 /// passes false.
 inline StateInput state_input(const Context& ctx) {
-  return StateInput("uuv/vehicle_state", guard::StateGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx)),
+  return StateInput("uuv/vehicle_state",
+                    guard::StateGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx)),
                     lockstep_step(ctx), !ctx.lockstep());
 }
 /// The controller's uuv/depth_setpoint observations are stamped with the state they answer:
 /// no future window.
 inline SetpointInput setpoint_input(const Context& ctx, bool advance_lost) {
-  return SetpointInput("uuv/depth_setpoint",
-                       guard::SetpointGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx), 0),
-                       advance_lost ? lockstep_step(ctx) : 0, !ctx.lockstep());
+  return SetpointInput(
+      "uuv/depth_setpoint",
+      guard::SetpointGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx), 0),
+      advance_lost ? lockstep_step(ctx) : 0, !ctx.lockstep());
 }
 inline CommandInput command_input(const Context& ctx) {
-  return CommandInput("uuv/thrust_command", guard::CommandGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx)),
-                      lockstep_step(ctx), !ctx.lockstep());
+  return CommandInput(
+      "uuv/thrust_command",
+      guard::CommandGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx)),
+      lockstep_step(ctx), !ctx.lockstep());
 }
 
 /// Takes every sample of `sub`, keeps those of vehicle `me` that `in` accepts at `now_ns`

@@ -2,7 +2,8 @@
 //
 //   int main(int argc, char** argv) {
 //     Args a;
-//     return service::run_service<Controller>(argc, argv, "controller", a, [&](CLI::App& app) { ... });
+//     return service::run_service<Controller>(argc, argv, "controller", a, [&](CLI::App& app) { ...
+//     });
 //   }
 // S is constructed as S(Context&, const Args&) after the common options, the vehicle file
 // and logging are set up (service::run), and S::run() returns the exit code.
@@ -25,7 +26,11 @@ dds::ParticipantOptions participant_options(const Context& ctx);  // runtime.hpp
 class ServiceBase {
  protected:
   explicit ServiceBase(Context& ctx)
-      : ctx_(ctx), me_(ctx.vehicle_id), clock_(ctx.clock), dispatch_(dispatch(ctx)), part_(participant_options(ctx)) {}
+      : ctx_(ctx),
+        me_(ctx.vehicle_id),
+        clock_(ctx.clock),
+        dispatch_(dispatch(ctx)),
+        part_(participant_options(ctx)) {}
   Context& ctx_;
   const std::string& me_;
   StackClock clock_;
@@ -36,8 +41,8 @@ class ServiceBase {
 
 /// `extra`: the runtime's own options the service takes (default --report and --dispatch).
 template <class S, class Args>
-int run_service(int argc, char** argv, const std::string& name, const Args& a, const AddOptions& add,
-                unsigned extra = kReportOption | kDispatchOption) {
+int run_service(int argc, char** argv, const std::string& name, const Args& a,
+                const AddOptions& add, unsigned extra = kReportOption | kDispatchOption) {
   return run(
       argc, argv, name, add,
       [&a](Context& ctx) {

@@ -1,11 +1,11 @@
 // The one periodic loop of the services, and the lockstep stall detector.
 #pragma once
 
+#include <spdlog/logger.h>
+
 #include <chrono>
 #include <cstdint>
 #include <string>
-
-#include <spdlog/logger.h>
 
 #include "uuv/service/clock.hpp"
 
@@ -19,7 +19,8 @@ namespace uuv::service {
 ///   Rate rate(ctx.period_ns);
 ///   while (rate.sleep()) { ... one period of work ... }          // plain loop
 ///   // or wait for data until the tick is due, then account for it:
-///   while (!stop_requested()) { reader.wait(rate.due() - now); ...; if (now >= rate.due()) rate.advance(now); }
+///   while (!stop_requested()) { reader.wait(rate.due() - now); ...; if (now >= rate.due())
+///   rate.advance(now); }
 class Rate {
  public:
   using TimePoint = std::chrono::steady_clock::time_point;

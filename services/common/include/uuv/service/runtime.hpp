@@ -7,7 +7,8 @@
 //     return service::run(argc, argv, "controller", add_options(a), [&](service::Context& ctx) {
 //       dds::Participant part(service::participant_options(ctx));
 //       service::Wakeup wake;
-//       dds::Subscriber<msg::VehicleState> states(part, service::periodic_endpoint(ctx, dds::Role::kReader),
+//       dds::Subscriber<msg::VehicleState> states(part, service::periodic_endpoint(ctx,
+//       dds::Role::kReader),
 //                                                 [&] { wake.notify(); });
 //       states.listen();  // the callback runs from here on (Subscriber::listen)
 //       service::StackClock clock(ctx.clock);

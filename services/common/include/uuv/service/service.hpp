@@ -13,9 +13,9 @@
 // configuration (the message names the option or file:line: key).
 #pragma once
 
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -41,17 +41,19 @@ struct Context {
   Nanos period_ns = 10'000'000;
   double deadline_periods = 2.5;  ///< deadline of the periodic streams = this x period
   std::string security_dir;       ///< --security: DDS-Security keystore (empty: $UUV_SECURITY)
-  std::string identity;           ///< --identity: identity in it (empty: $UUV_SECURITY_IDENTITY, name)
-  int ownership_strength = -1;    ///< --ownership-strength (-1: $UUV_OWNERSHIP_STRENGTH, 0)
+  std::string identity;  ///< --identity: identity in it (empty: $UUV_SECURITY_IDENTITY, name)
+  int ownership_strength = -1;  ///< --ownership-strength (-1: $UUV_OWNERSHIP_STRENGTH, 0)
   core::VehicleParams vehicle;
   std::shared_ptr<spdlog::logger> log;
-  Nanos started_mono_ns = 0;  ///< mono_ns() when run() started (reports' duration_s)
-  std::string report_file;    ///< --report FILE (kReportOption): the JSON report, "" = none
+  Nanos started_mono_ns = 0;      ///< mono_ns() when run() started (reports' duration_s)
+  std::string report_file;        ///< --report FILE (kReportOption): the JSON report, "" = none
   bool listener_dispatch = true;  ///< --dispatch listener|loop (kDispatchOption), see endpoints.hpp
 
   bool lockstep() const { return clock == Clock::Lockstep; }
 
-  Nanos deadline_ns() const { return static_cast<Nanos>(deadline_periods * static_cast<double>(period_ns)); }
+  Nanos deadline_ns() const {
+    return static_cast<Nanos>(deadline_periods * static_cast<double>(period_ns));
+  }
 };
 
 using AddOptions = std::function<void(CLI::App&)>;

@@ -8,8 +8,8 @@
 // stack clock).
 //
 //   service::ThrustInput in(ctx, thrust);                 // ctx: realtime or lockstep
-//   for (i ...) if (msgs[i].vehicle_id() == me) in.offer(msgs[i], meta[i], now, contract_now, *ctx.log);
-//   in.report(rep);
+//   for (i ...) if (msgs[i].vehicle_id() == me) in.offer(msgs[i], meta[i], now, contract_now,
+//   *ctx.log); in.report(rep);
 #pragma once
 
 #include <spdlog/logger.h>
@@ -35,8 +35,10 @@ class ThrustInput {
 
   /// `realtime`: samples are judged at their DDS reception time (realtime_guard_now); the
   /// interface must outlive this input.
-  ThrustInput(vehicle::ThrusterInterface& thrust, bool realtime) : thrust_(thrust), realtime_(realtime) {}
-  ThrustInput(const Context& ctx, vehicle::ThrusterInterface& thrust) : ThrustInput(thrust, !ctx.lockstep()) {}
+  ThrustInput(vehicle::ThrusterInterface& thrust, bool realtime)
+      : thrust_(thrust), realtime_(realtime) {}
+  ThrustInput(const Context& ctx, vehicle::ThrusterInterface& thrust)
+      : ThrustInput(thrust, !ctx.lockstep()) {}
 
   /// One received command of this vehicle: counted for its writer (on the monotonic clock),
   /// checked at `guard_now_ns` (realtime: replaced by the sample's reception time when it has
@@ -51,8 +53,9 @@ class ThrustInput {
     const Nanos now = realtime_ ? realtime_guard_now(meta, guard_now_ns) : guard_now_ns;
     const guard::Verdict v = thrust_.offer(c, guard::WriterId{meta.writer}, now, contract_now_ns);
     if (thrust_.intake().should_log(v, wall_ns()))
-      log.warn("rejected thrust command seq {} (step {}): {} ({}; {} more since the last line)", c.seq,
-               c.state_step_k, guard::to_string(v.reason), v.detail, thrust_.intake().suppressed(v.reason));
+      log.warn("rejected thrust command seq {} (step {}): {} ({}; {} more since the last line)",
+               c.seq, c.state_step_k, guard::to_string(v.reason), v.detail,
+               thrust_.intake().suppressed(v.reason));
     return v;
   }
 

@@ -264,7 +264,8 @@ inline stack::SetpointSample from_msg(const msg::DepthSetpoint& m) {
   s.stamp_ns = m.stamp_ns();
   s.seq = m.seq();
   s.goal_id = m.goal_id();
-  s.sp.segment = static_cast<int>(m.segment_index() > kMaxSegment ? kMaxSegment : m.segment_index());
+  s.sp.segment =
+      static_cast<int>(m.segment_index() > kMaxSegment ? kMaxSegment : m.segment_index());
   s.sp.depth_m = m.depth_m();
   s.sp.velocity_mps = m.velocity_mps();
   s.sp.accel_mps2 = m.accel_mps2();
@@ -354,8 +355,9 @@ inline std::string plan_from_msg(const msg::DepthPlan& m, stack::PlanMessage& ou
     stack::PlanPiece& piece = p.pieces[i];
     piece.start_ns = w.start_ns();
     piece.goal_id = w.goal_id();
-    const core::PlanError e = core::DepthPlan::assemble(arcs.data(), static_cast<int>(w.arcs().size()),
-                                                        w.a_over_b_m(), w.target_depth_m(), w.end_time_s(), piece.plan);
+    const core::PlanError e =
+        core::DepthPlan::assemble(arcs.data(), static_cast<int>(w.arcs().size()), w.a_over_b_m(),
+                                  w.target_depth_m(), w.end_time_s(), piece.plan);
     if (e != core::PlanError::Ok) return "pieces[" + std::to_string(i) + "]: " + core::describe(e);
   }
   out = p;

@@ -13,8 +13,8 @@
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <map>
@@ -34,7 +34,8 @@ struct ParticipantOptions {
   ParticipantOptions() = default;
   /// The four fields callers set most (kept as a constructor so that brace-initialisation
   /// with these four does not leave the security / ownership fields "missing").
-  ParticipantOptions(uint32_t domain, std::string profiles, std::string profile = std::string(kParticipantProfile),
+  ParticipantOptions(uint32_t domain, std::string profiles,
+                     std::string profile = std::string(kParticipantProfile),
                      std::string participant_name = {})
       : domain_id(domain),
         profiles_file(std::move(profiles)),

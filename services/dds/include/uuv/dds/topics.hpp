@@ -108,9 +108,10 @@ constexpr TopicInfo topic_info() {
 }
 
 inline constexpr std::array<TopicInfo, 7> kAllTopics = {
-    topic_info<msg::DepthGoal>(),     topic_info<msg::GoalStatus>(),    topic_info<msg::DepthPlan>(),
-    topic_info<msg::DepthSetpoint>(), topic_info<msg::VehicleState>(),
-    topic_info<msg::ThrustCommand>(), topic_info<msg::ThrusterStatus>(),
+    topic_info<msg::DepthGoal>(),      topic_info<msg::GoalStatus>(),
+    topic_info<msg::DepthPlan>(),      topic_info<msg::DepthSetpoint>(),
+    topic_info<msg::VehicleState>(),   topic_info<msg::ThrustCommand>(),
+    topic_info<msg::ThrusterStatus>(),
 };
 
 }  // namespace uuv::dds
