@@ -581,7 +581,7 @@ def standby_resume(args, tmp):
         primary_rep = json.load(f)
     modes = primary_rep["modes"]
     print(f"  primary: modes {json.dumps(modes)}, silent no-state checks {primary_rep['no_state_silent']}")
-    check(modes["FAILSAFE_NO_STATE"] == 0 and modes["FAILSAFE_NO_SETPOINT"] == 0,
+    check(modes["failsafe-no-state"] == 0 and modes["failsafe-no-setpoint"] == 0,
           "the resumed primary published no failsafe command")
     check(primary_rep["no_state_silent"] > 0, "the resumed primary saw its stale view and stayed silent")
     cmds = export_csv(args, os.path.join(tmp, "latest.mcap"), "uuv/thrust_command", tmp)
