@@ -339,9 +339,11 @@ def demo_mission_realtime(args, tmp):
         rec.stop()
     finally:
         s.stop_all()
+    # Every plan start (new goal or replan) as its statuses state it: ACCEPTED and ACTIVE both
+    # carry it, and the status writer keeps only its newest sample, so a recorder can miss
+    # the ACCEPTED that ACTIVE follows at once.
     starts = sorted({(int(round(float(r["plan_start_s"]) * 1e9)), int(r["goal_id"]))
-                     for r in rec.rows("uuv/goal_status")
-                     if r["state"] == "ACCEPTED" or (r["state"] == "ACTIVE" and r["reason"])})
+                     for r in rec.rows("uuv/goal_status") if r["state"] in ("ACCEPTED", "ACTIVE")})
     sps = sorted((int(r["stamp_ns"]), int(r["goal_id"])) for r in rec.rows("uuv/depth_setpoint"))
     lost = []
     for start_ns, goal in starts:
@@ -475,21 +477,27 @@ def kill_generator(args, tmp):
     check(len(back) > 0, f"TRACKING again after the generator restart ({len(back)} commands)")
 
 
+def launch_text(args, name, subs):
+    """The text of configs/launch/NAME with each (old, new) of `subs` replaced; each old text
+    must be there (a launch file that changed under the test fails it by name)."""
+    text = open(os.path.join(os.path.abspath(args.repo), "configs", "launch", name)).read()
+    for a, b in subs:
+        check(a in text, f"{name} contains '{a}'")
+        text = text.replace(a, b)
+    return text
+
+
 def standby_launch_file(args, tmp, mission_path):
     """configs/launch/sim_standby.yaml with absolute paths, its outputs in tmp and reports."""
     cfg = os.path.join(os.path.abspath(args.repo), "configs")
-    text = open(os.path.join(cfg, "launch/sim_standby.yaml")).read()
     ctl_args = '--profiles, "${profiles}", --clock, "${clock}", --rate, "${control_rate_hz}"]'
-    subs = [
+    text = launch_text(args, "sim_standby.yaml", [
         ("${launch_dir}/../../recordings", tmp),
         ("vehicle: ../vehicles/", f"vehicle: {cfg}/vehicles/"),
         ("profiles: ../dds/", f"profiles: {cfg}/dds/"),
         ("mission: ../missions/demo.yaml", f"mission: {mission_path}"),
         ('--mission, "${mission}"]', f'--mission, "${{mission}}", --report, "{tmp}/mission.json"]'),
-    ]
-    for a, b in subs:
-        check(a in text, f"sim_standby.yaml contains '{a}'")
-        text = text.replace(a, b)
+    ])
     # The two controllers' argument lists end alike: give each its own report.
     head, sep, rest = text.partition("  - name: controller_standby")
     check(sep != "" and head.count(ctl_args) >= 1, "sim_standby.yaml names the primary and the standby")

@@ -24,7 +24,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from e2e import Failure, Stack, check, run_cases, read_csv  # noqa: E402
+from e2e import Failure, Stack, check, launch_text, run_cases, read_csv  # noqa: E402
 from hil_truth import truth  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "security"))
 import stack_keystore  # noqa: E402
@@ -59,8 +59,7 @@ def case(fn):
 def hil_launch_file(args, tmp):
     """configs/launch/hil.yaml with every path made absolute and every output in tmp."""
     cfg = os.path.join(os.path.abspath(args.repo), "configs")
-    text = open(os.path.join(cfg, "launch/hil.yaml")).read()
-    subs = [
+    text = launch_text(args, "hil.yaml", [
         ("${launch_dir}/../../recordings", tmp),
         ("${launch_dir}/../", cfg + "/"),
         ("vehicle: ../vehicles/", f"vehicle: {cfg}/vehicles/"),
@@ -71,10 +70,7 @@ def hil_launch_file(args, tmp):
         ("--pwm-log,", f'--trace, "{tmp}/emulator_trace.csv", --pwm-log,'),
         # secured as shipped; the launcher makes the keystore in tmp instead of the repository
         ("keystore: ../../keystore", f"keystore: {tmp}/keystore"),
-    ]
-    for a, b in subs:
-        check(a in text, f"hil.yaml contains '{a}'")
-        text = text.replace(a, b)
+    ])
     path = os.path.join(tmp, "hil.yaml")
     with open(path, "w") as f:
         f.write(text)

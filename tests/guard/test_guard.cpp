@@ -477,28 +477,26 @@ stack::SetpointSample setpoint(std::uint64_t seq, Nanos stamp, double z, double 
 }
 }  // namespace
 
-// GIVEN the generator's publish-ahead pattern (lead 3 at 100 Hz: stamps k+1..k+3 per state)
-// WHEN checked at the controller THEN all accepted although stamps go back by up to lead.
-TEST(SetpointGuard, PublishAheadPatternAccepted) {
+// GIVEN the controller's observations (one per answered state, stamped with the state)
+// WHEN checked at a monitor THEN all accepted.
+TEST(SetpointGuard, OneObservationPerStateAccepted) {
   const Nanos period = 10 * kMs;
-  SetpointGuard g(Envelope::from_vehicle(seed_vehicle()), TimeRules{}, 3 * period);
+  SetpointGuard g(Envelope::from_vehicle(seed_vehicle()), TimeRules{});
   std::uint64_t seq = 0;
   for (Nanos k = 100; k < 400; ++k) {
-    const Nanos now = k * period;
-    for (Nanos j = 1; j <= 3; ++j) {
-      const Verdict v = g.check(setpoint(++seq, (k + j) * period, 1.0), kReal, now);
-      ASSERT_TRUE(v.ok) << k << " " << j << ": " << v.detail;
-    }
+    const Nanos now = k * period + 2 * kMs;  // received a little after the state's stamp
+    const Verdict v = g.check(setpoint(++seq, k * period, 1.0), kReal, now);
+    ASSERT_TRUE(v.ok) << k << ": " << v.detail;
   }
   EXPECT_EQ(g.counters().total(), 0u);
 }
 
 // GIVEN a setpoint guard WHEN bad setpoints arrive THEN each is rejected with its reason.
 TEST(SetpointGuard, EachReason) {
-  const Nanos period = 10 * kMs, lead = 2 * period;
-  SetpointGuard g(Envelope::from_vehicle(seed_vehicle()), TimeRules{500 * kMs, 100 * kMs}, lead);
+  const Nanos period = 10 * kMs;
+  SetpointGuard g(Envelope::from_vehicle(seed_vehicle()), TimeRules{500 * kMs, 100 * kMs});
   const Nanos now = 50 * kS;
-  ASSERT_TRUE(g.check(setpoint(10, now + period, 3.0), kReal, now).ok);
+  ASSERT_TRUE(g.check(setpoint(10, now, 3.0), kReal, now).ok);
   EXPECT_EQ(g.check(setpoint(11, now, kNaN), kOther, now).reason, Reason::kNonFinite);
   stack::SetpointSample s = setpoint(11, now, 3.0);
   s.sp.thrust_n = kInf;
@@ -510,15 +508,13 @@ TEST(SetpointGuard, EachReason) {
   s = setpoint(11, now, 3.0);
   s.valid_until_ns = s.stamp_ns - 1;
   EXPECT_EQ(g.check(s, kOther, now).reason, Reason::kEnvelope);
-  EXPECT_EQ(g.check(setpoint(10, now + 2 * period, 3.0), kReal, now).reason, Reason::kSequence);
-  // Time travel beyond the lead window.
-  EXPECT_EQ(g.check(setpoint(12, now + period - lead - 1, 3.0), kReal, now).reason,
-            Reason::kSequence);
+  EXPECT_EQ(g.check(setpoint(10, now + period, 3.0), kReal, now).reason, Reason::kSequence);
+  // Time travel: one ns before the writer's latest accepted stamp.
+  EXPECT_EQ(g.check(setpoint(12, now - 1, 3.0), kReal, now).reason, Reason::kSequence);
   EXPECT_EQ(g.check(setpoint(13, now - 501 * kMs, 3.0), kOther, now).reason, Reason::kStale);
-  // Future: lead + max_future is allowed, beyond is not.
-  EXPECT_TRUE(g.check(setpoint(14, now + lead + 100 * kMs, 3.0), kOther, now).ok);
-  EXPECT_EQ(g.check(setpoint(15, now + lead + 101 * kMs, 3.0), kOther, now).reason,
-            Reason::kFuture);
+  // Future: max_future is allowed, beyond is not.
+  EXPECT_TRUE(g.check(setpoint(14, now + 100 * kMs, 3.0), kOther, now).ok);
+  EXPECT_EQ(g.check(setpoint(15, now + 101 * kMs, 3.0), kOther, now).reason, Reason::kFuture);
   EXPECT_EQ(g.counters().count(Reason::kNonFinite), 2u);
   EXPECT_EQ(g.counters().count(Reason::kEnvelope), 5u);
   EXPECT_EQ(g.counters().count(Reason::kSequence), 2u);

@@ -260,11 +260,10 @@ Verdict SetpointGuard::check_values(const stack::SetpointSample& s) noexcept {
 
 Verdict SetpointGuard::check_order(const stack::SetpointSample& s, const WriterId& w,
                                    Nanos now_ns) noexcept {
-  Verdict v = writers_.check(w, s.seq, s.stamp_ns, lead_ns_, time_.restart_after(), now_ns);
+  Verdict v = writers_.check(w, s.seq, s.stamp_ns, 0, time_.restart_after(), now_ns);
   if (!v.ok) return finish(counters_, v);
-  v = check_time(time_, s.stamp_ns, now_ns, lead_ns_,
-                 "stamp_ns older than max_age (stale setpoint)",
-                 "stamp_ns later than now + lead + max_future (setpoint from the future)");
+  v = check_time(time_, s.stamp_ns, now_ns, 0, "stamp_ns older than max_age (stale setpoint)",
+                 "stamp_ns later than now + max_future (setpoint from the future)");
   if (!v.ok) return finish(counters_, v);
   writers_.accept(w, s.seq, s.stamp_ns);
   return finish(counters_, {});

@@ -10,9 +10,9 @@
 //   2. envelope    the physical envelope of the vehicle file (Envelope::from_vehicle)
 //   3. sequence    per writer (DDS GUID): seq strictly increasing (duplicates and regressions
 //                  rejected) and no time travel (stamp not earlier than the writer's latest
-//                  accepted stamp; setpoints may go back by their publish-ahead window)
+//                  accepted stamp)
 //   4. stale       stamp older than now - max_age
-//   5. future      stamp later than now + max_future (setpoints: + their lead window)
+//   5. future      stamp later than now + max_future
 //   6. innovation  (states only) the state disagrees with the prediction from the last
 //                  accepted state (InnovationGate)
 // Re-acquisition, so no writer or vehicle is locked out forever:
@@ -196,15 +196,13 @@ class StateGuard {
   std::uint64_t acquisitions_ = 0;
 };
 
-/// depth_setpoint at the controller. Setpoints are stamped AHEAD (the generator publishes
-/// t_{k+1} .. t_{k+lead} per state) so their future window is max_future + lead_ns, and per
-/// writer their stamps may go back by lead_ns (each state re-publishes lead-1 stamps).
-/// Envelope: depth, |velocity| <= max_speed, |accel| <= max_accel, designed thrust within
-/// the force range; valid_until >= stamp.
+/// depth_setpoint, the controller's observation of the reference it tracked, at its monitors
+/// (the mission planner): stamped with the state it answers, so the same stamp rules as a
+/// state. Envelope: depth, |velocity| <= max_speed, |accel| <= max_accel, designed thrust
+/// within the force range; valid_until >= stamp.
 class SetpointGuard {
  public:
-  SetpointGuard(const Envelope& env, const TimeRules& time, Nanos lead_ns) noexcept
-      : env_(env), time_(time), lead_ns_(lead_ns < 0 ? 0 : lead_ns) {}
+  SetpointGuard(const Envelope& env, const TimeRules& time) noexcept : env_(env), time_(time) {}
   Verdict check(const stack::SetpointSample& s, const WriterId& w, Nanos now_ns) noexcept;
   const Counters& counters() const noexcept { return counters_; }
   const WriterTable& writers() const noexcept { return writers_; }
@@ -214,7 +212,6 @@ class SetpointGuard {
   Verdict check_order(const stack::SetpointSample& s, const WriterId& w, Nanos now_ns) noexcept;
   Envelope env_;
   TimeRules time_;
-  Nanos lead_ns_;
   Counters counters_;
   WriterTable writers_;
 };

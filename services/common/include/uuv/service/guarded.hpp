@@ -174,7 +174,7 @@ inline StateInput state_input(const Context& ctx) {
 inline SetpointInput setpoint_input(const Context& ctx, bool advance_lost) {
   return SetpointInput(
       "uuv/depth_setpoint",
-      guard::SetpointGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx), 0),
+      guard::SetpointGuard(guard::Envelope::from_vehicle(ctx.vehicle), time_rules(ctx)),
       advance_lost ? lockstep_step(ctx) : 0, !ctx.lockstep());
 }
 inline CommandInput command_input(const Context& ctx) {
