@@ -86,7 +86,7 @@
       periodic_lockstep profiles on BOTH sides for lockstep simulation runs.
     -->
     <!--
-      Ownership (issue 10): uuv/thrust_command is EXCLUSIVE on both sides, set in code on top
+      Ownership: uuv/thrust_command is EXCLUSIVE on both sides, set in code on top
       of this class (uuv::dds::detail::ParticipantCore::adjust_*_qos, one topic, so the other
       periodic topics keep SHARED and their monitors/injectors are unchanged). Each vehicle's
       command instance is owned by the strongest alive writer; the strength comes from the

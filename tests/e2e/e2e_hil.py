@@ -39,7 +39,7 @@ CASES = {}
 # machine (other jobs; it starves even SCHED_FIFO threads) freezes the emulated water and
 # bunches the readings: at 0.8 m/s a 12 ms stall alone moved a leg's error by 5 mm
 # (measured). Then the run says so and asserts only LOOSE_BOUND_M (the loop stays bounded).
-# Override with UUV_HIL_LEG_BOUND_M / UUV_HIL_EST_LEG_BOUND_M. Measured (session 7, 10 runs,
+# Override with UUV_HIL_LEG_BOUND_M / UUV_HIL_EST_LEG_BOUND_M. Measured (10 runs,
 # a new goal planned from the reference): true 1.0-2.9 mm per leg (worst: leg 1, from the
 # surface), the planner's 3.9-5.3 mm; before (from the measured state): true 1.4-6.2 mm,
 # the planner's 3.0-8.3 mm.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Trust-boundary acceptance test (issue 11, ctest labels `dds;e2e`, domains 140-159).
+"""Trust-boundary acceptance test (ctest labels `dds;e2e`, domains 140-159).
 
 The realtime stack (plant simulator, controller, trajectory generator, mission planner with a
 two-leg mission) flies a descent while uuv_inject, a second writer with the vehicle's id,
@@ -150,7 +150,7 @@ def inject_bad_inputs(args, tmp):
         ("mission_planner", mp, "setpoint", ("non_finite", "envelope", "sequence", "stale", "future")),
         ("controller", ctl, "plan", ("malformed", "envelope", "future")),
     ]
-    # uuv/thrust_command is EXCLUSIVE (issue 10): the weaker injector is ignored by DDS before the
+    # uuv/thrust_command is EXCLUSIVE: the weaker injector is ignored by DDS before the
     # simulator's command guard (which tests/guard covers reason by reason). Only the owner's
     # commands may reach the simulator; the injector's may only while the owner misses its
     # deadline, so at most a few owner switches per deadline miss.

@@ -2,9 +2,9 @@
 # Start-up crash loop (not a ctest: it is a measurement). Starts a realtime plant simulator
 # and uuv_inject (1 kHz of states with the vehicle's id) on DOMAIN, one busy process beside
 # them, then starts and stops SERVICE N times (0.4 s each) and counts the runs that died by a
-# signal other than the SIGTERM that stops it (e.g. 139 = SIGSEGV). Session 9 used it to show
-# the reader-creation crash (services/dds/include/uuv/dds/subscriber.hpp, listen()): before
-# the fix 5 of 150 generator and 5 of 150 controller start-ups crashed, after it none of 300.
+# signal other than the SIGTERM that stops it (e.g. 139 = SIGSEGV): a measurement of start-up
+# crashes such as a listener running on a reader not yet built (why dds::Subscriber::listen()
+# exists).
 #
 #   ip netns add t; ip netns exec t ip link set lo up      # optional: its own network
 #   ip netns exec t tests/e2e/start_stop_loop.sh BUILD/bin/uuv_trajectory_generator 300 [DOMAIN] [OUTDIR]

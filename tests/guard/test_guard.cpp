@@ -1,4 +1,4 @@
-// uuv::guard — the trust boundary of the stack's inputs (issue 11, item 3).
+// uuv::guard — the trust boundary of the stack's inputs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -78,7 +78,7 @@ TEST(Reason, Names) {
 
 // ---- StateGuard: each reason ---------------------------------------------------------------
 
-// GIVEN a fresh state guard WHEN the injector's values of issue 11 arrive THEN each is rejected
+// GIVEN a fresh state guard WHEN the injector's values arrive THEN each is rejected
 // with the reason that names it, and nothing of them reaches the track.
 TEST(StateGuard, RejectsTheInjectedValuesOfTheIssue) {
   StateGuard g = make_state_guard();

@@ -1,4 +1,4 @@
-// uuv_inject — a hostile second writer for the trust-boundary acceptance test (issue 11).
+// uuv_inject — a hostile second writer for the trust-boundary acceptance test.
 //
 // Publishes on uuv/vehicle_state, uuv/thrust_command and uuv/depth_setpoint with the
 // vehicle's id, interleaved with the real stream: NaN, +-inf, +-1e9, 1e308, -5000 m, values

@@ -226,7 +226,7 @@ int run(const Options& o) {
   const dds_entity_t goal_w = dds_create_writer(pp, goal_topic, wq.q, nullptr);
   const dds_entity_t status_r = dds_create_reader(pp, status_topic, sq.q, nullptr);
   const dds_entity_t state_r = dds_create_reader(pp, state_topic, pq.q, nullptr);
-  Qos cq;  // thrust commands: EXCLUSIVE ownership like the stack's (else no match, issue 10)
+  Qos cq;  // thrust commands: EXCLUSIVE ownership like the stack's (else no match)
   periodic_monitor(cq.q);
   xcdr1(cq.q);
   dds_qset_ownership(cq.q, DDS_OWNERSHIP_EXCLUSIVE);

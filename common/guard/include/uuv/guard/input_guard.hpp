@@ -1,4 +1,4 @@
-// The trust boundary of the stack's inputs (issue 11, item 3). Every sample a service takes
+// The trust boundary of the stack's inputs. Every sample a service takes
 // from DDS passes one of these guards BEFORE it reaches uuv::stack; a rejected sample is
 // dropped, counted by reason and (rate limited by RejectLog) logged by the caller.
 //

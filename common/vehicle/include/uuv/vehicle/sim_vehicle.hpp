@@ -123,9 +123,9 @@ class SimVehicle {
   /// last pulse), k advancing with it, so state k + 1 is the vehicle at stamp(k + 1) in
   /// (now - period, now]. Without it the simulated vehicle fell behind the wall-clock
   /// trajectory by every missed period (a tracking error the stack did not cause), and its
-  /// stamps behind the wall clock until consumers rejected every state as stale (issue 13
-  /// soak). Returns the periods coasted. The realtime loop waits until stamp(k + 1) before
-  /// calling it (the stamp grid is the schedule), so no state is published before the
+  /// stamps behind the wall clock until consumers rejected every state as stale (a
+  /// soak showed it). Returns the periods coasted. The realtime loop waits until stamp(k + 1)
+  /// before calling it (the stamp grid is the schedule), so no state is published before the
   /// instant it describes.
   std::uint64_t catch_up(Nanos now_ns) noexcept;
   Nanos stamp(std::uint64_t k) const noexcept {

@@ -34,7 +34,7 @@ class LockstepWait {
   static constexpr Nanos kRepublishNs = 100'000'000;  ///< also the longest block on the reader
   /// The first kFastRepublishes re-sends come every kFastRepublishNs: a reader that matched just
   /// after state 0 (the planner, whose hold goal the loop waits for) gets it within 10 ms, not
-  /// 100. Not all fast (tried 10 ms throughout, session 8): every re-send is one more sample of
+  /// 100. Not all fast: every re-send is one more sample of
   /// a VOLATILE writer that a reader matching late must be positioned past (Fast DDS 2.9 GAP
   /// handling; such a run once crawled with three readers burning CPU in processGapMsg).
   static constexpr Nanos kFastRepublishNs = 10'000'000;

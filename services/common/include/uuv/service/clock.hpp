@@ -6,7 +6,7 @@
 //    stale/future checks, watchdogs, goal stamps). realtime = the wall clock; lockstep =
 //    the simulated time, i.e. the stamp of the latest ACCEPTED vehicle state (0 before any).
 //    In lockstep the stack clock only advances with states, so nothing that reads it can
-//    fire because the wall clock moved (issue 11: a wall-clock watchdog in simulated time).
+//    fire because the wall clock moved (a wall-clock watchdog in simulated time would).
 #pragma once
 
 #include <algorithm>
