@@ -16,7 +16,7 @@ if(UUV_BUILD_DDS)
   target_compile_options(bench_timer_jitter PRIVATE ${UUV_WARNINGS})
 endif()
 
-# uuv_ident's estimation on a 120 s / 100 Hz recording (issue 9: < 1 s; median and p99).
+# uuv_ident's estimation on a 120 s / 100 Hz recording (target < 1 s; median and p99).
 add_executable(bench_ident ident_bench.cpp)
 target_link_libraries(bench_ident PRIVATE uuv::ident uuv::config benchmark::benchmark)
 target_compile_options(bench_ident PRIVATE ${UUV_WARNINGS})

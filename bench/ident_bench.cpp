@@ -1,4 +1,4 @@
-// uuv_ident's estimation on a 120 s recording at 100 Hz (issue 9: target < 1 s; median and
+// uuv_ident's estimation on a 120 s recording at 100 Hz (target < 1 s; median and
 // p99 over repetitions). The record: the identify mission (configs/missions/identify.yaml)
 // flown by the Seamor with the Bar30-class sensor model and the depth filter, cut to 120 s.
 // BM_IdentEstimate = everything uuv_ident computes after reading the file (fit, intervals,

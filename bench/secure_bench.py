@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Secured vs open stack, in the same run (issue 10).
+"""Secured vs open stack, in the same run.
 
   secure_bench.py --bin build/bin [--repo .] [--launches 20] [--open-launches 5]
                   [--standby-trials 10] [--standby-control-trials 5] [--stress-bursts 5]

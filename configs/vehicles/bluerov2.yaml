@@ -5,7 +5,7 @@
 #   a = m - Z_wdot = 26.07 kg, b = -Z_w|w| = 36.99 kg/m, N = B - W = 2.0 N (Eq. 8 -> 9).
 #   The thesis also has a linear term Z_w = -5.18 kg/s, which the seed's model has not (the
 #   quadratic term dominates above ~0.15 m/s); uuv_ident lumps it into b and N.
-#   Checked (2026-12-15) against the same values in the public Simulink model of the thesis'
+#   Checked against the same values in the public Simulink model of the thesis'
 #   group, github.com/OsloMet-OceanLab/BlueROV2 (BlueRov_m_script.m: m_t = 11.5, W = 112.8,
 #   B = 114.8, Z_wdot = -14.57, Zw = -5.18, Zww = -36.99; README cites Wu 2018).
 # Thrust: two vertical T200 (Blue Robotics datasheet at 16 V: ~51 N forward, ~40 N reverse

@@ -6,7 +6,7 @@
 #     displaced volume V = 0.0134 m^3: B - W = +2.7 N in sea water (rho 1028, g 9.82) but
 #     -1.0 N in fresh water (rho 1000); net buoyancy taken as B - W = 2.0 N (slightly
 #     positive, as trimmed in practice and as for the standard frame).
-#   Checked (2026-12-15): the paper exists as cited (doi 10.3390/jmse10121898); the numbers
+#   Checked: the paper exists as cited (doi 10.3390/jmse10121898); the numbers
 #   match public BlueROV2 Heavy model configurations (MATLAB and YAML: m 13.5, V 0.0134,
 #   Zw_a 18.68, Zw_l 33.0, Zw_q 190.0); the paper's table itself was not read here.
 #   a = m - Z_wdot = 32.18 kg, b = -Z_w|w| = 190 kg/m, N = 2.0 N (Eq. 8 -> 9).

@@ -159,7 +159,7 @@ TEST(DdsLoopback, DataCallbackWaitsForListenThenRunsOnceForWhatCameBefore) {
   EXPECT_TRUE(eventually([&] { return calls.load() >= 2; }, 5s));
 }
 
-// GIVEN two writers of one topic and vehicle id (the injection case of issue 11) WHEN a
+// GIVEN two writers of one topic and vehicle id (the injection case) WHEN a
 // reader takes with metadata THEN every sample names its writer's GUID (16 bytes, as the
 // writer's own GUID) and that writer's increasing RTPS sequence number.
 TEST(DdsLoopback, TakeAllWithMetaNamesTheWriterOfEverySample) {

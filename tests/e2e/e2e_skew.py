@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Skewed clocks across hosts (ctest e2e_skew_*, issue 13): the two-namespace setup of
+"""Skewed clocks across hosts (ctest e2e_skew_*): the two-namespace setup of
 e2e_multihost.py (vehicle: plant simulator + controller; topside: trajectory generator +
 mission planner, UDP only) with the topside's wall clock offset by --offset seconds
 (libfaketime, Debian `faketime`: FAKETIME=+0.5 / -0.5, monotonic clock left alone).

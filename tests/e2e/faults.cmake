@@ -1,4 +1,4 @@
-# Robustness (issue 13, H5, domains 30-59): the reduced fault matrix (bench/faults.py, one
+# Robustness (domains 30-59): the reduced fault matrix (bench/faults.py, one
 # seeded trial per process and fault kind; checks that each shows the promised failsafe,
 # recovers and ends its leg/mission as promised — no timing bound) and the recorder on a disk
 # that fills during a dive (tests/faults/disk_full.py; needs root, else skipped).

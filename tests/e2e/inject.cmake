@@ -1,5 +1,5 @@
-# Trust boundary acceptance (issue 11): a hostile second writer (tests/inject/uuv_inject) with
-# the vehicle's id during a realtime descent. Domains 140-159 (H3).
+# The trust boundary: a hostile second writer (tests/inject/uuv_inject) with
+# the vehicle's id during a realtime descent. Domains 140-159.
 add_subdirectory(${PROJECT_SOURCE_DIR}/tests/inject ${CMAKE_BINARY_DIR}/tests/inject)
 set(UUV_E2E_INJECT_CASES
   inject_bad_inputs:140

@@ -1,4 +1,4 @@
-# Skewed clocks across hosts (tests/e2e/e2e_skew.py, issue 13, H5): the topside's wall clock
+# Skewed clocks across hosts (tests/e2e/e2e_skew.py): the topside's wall clock
 # offset by +0.5 s / -0.5 s (libfaketime) in the two-namespace setup: the stack refuses the
 # skewed samples, says so, holds depth and fails the mission; `synced` is the control case.
 # Root + `ip netns` + faketime only: exit 77 (skipped) otherwise. Domains 35-37.

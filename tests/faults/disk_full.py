@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The recorder on a disk that fills during a dive (ctest e2e_recorder_disk_full, issue 13).
+"""The recorder on a disk that fills during a dive (ctest e2e_recorder_disk_full).
 
 A tmpfs of --size bytes is mounted (root only; otherwise exit 77 = skipped, with the
 reason) and `uuv_bag record --compression none` writes into it while the simulated stack

@@ -1,5 +1,5 @@
 // Shared helpers of the uuv::ident tests: the test vehicles, the identify mission as legs,
-// and the acceptance bounds of issue 9.
+// and the acceptance bounds of the identification.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -65,7 +65,7 @@ inline core::DepthModel wrong_guess(const core::DepthModel& m) {
   return core::DepthModel{1.6 * m.a_kg, 0.6 * m.b_kg_per_m, m.N_n + 3.0};
 }
 
-/// Issue 9's acceptance: a and b within 5 %, N within 0.3 newton or 10 % of N, whichever is larger,
+/// The acceptance: a and b within 5 %, N within 0.3 newton or 10 % of N, whichever is larger,
 /// the true values inside the reported 95 % intervals.
 inline ::testing::AssertionResult within_acceptance(const Estimate& e,
                                                     const core::DepthModel& truth) {

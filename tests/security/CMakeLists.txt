@@ -1,5 +1,5 @@
-# DDS-Security, exclusive ownership, hot standby (issue 10). Keystores are generated at test
-# time into the build tree (never committed). DDS tests use domains 220-232 (H4's range).
+# DDS-Security, exclusive ownership, hot standby. Keystores are generated at test
+# time into the build tree (never committed). DDS tests use domains 220-232.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 # uuv_keys CLI: layout, two CAs, signatures, key modes, grants, bad input (no DDS).

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Acceptance tests of issue 10 with the real stack (uuv_launch of sim.yaml, a short dive).
+"""DDS-Security with the real stack (uuv_launch of sim.yaml, a short dive).
 
   e2e_secure.py CASE --bin build/bin --repo . --work DIR --domain N
 

@@ -1,4 +1,4 @@
-// The hot-standby handover against the thruster contract's command watchdog (issue 10):
+// The hot-standby handover against the thruster contract's command watchdog:
 // a model of EXCLUSIVE ownership at the consumer (the owner's commands are taken while it
 // keeps its requested deadline; once it misses it, the next command of the standby is taken)
 // feeding uuv::vehicle::ThrusterContract. Seeded random phases of the primary, the standby,
