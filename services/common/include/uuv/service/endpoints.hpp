@@ -37,8 +37,9 @@ dds::EndpointOptions monitor_endpoint(const Context& ctx, int samples_per_step =
 /// Writer of uuv/thruster_status (QoS class status). Realtime: the profile's 250 ms deadline
 /// (a silent driver is noticed). Lockstep: none — wall time decides nothing there, and with
 /// it Fast DDS 2.9.1 restarts the writer's deadline timer on every status write, and the
-/// simulator's event thread can stop for good right after that timer's first miss: no heartbeat, no announcement, every peer dropped the
-/// simulator (lease expired) and the loop stalled. Every status reader requests none.
+/// simulator's event thread can stop for good right after that timer's first miss: no heartbeat, no
+/// announcement, every peer dropped the simulator (lease expired) and the loop stalled. Every
+/// status reader requests none.
 dds::EndpointOptions status_endpoint(const Context& ctx);
 
 /// A periodic write that returned false. Lockstep (KEEP_ALL, see profiles.xml): the write
