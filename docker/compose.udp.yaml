@@ -108,21 +108,10 @@ services:
     profiles: [sim]
     command: [uuv_plant_simulator, --domain, "${UUV_DOMAIN:-42}", --vehicle-id, "${UUV_VEHICLE_ID:-seamor-1}",
               --vehicle, /opt/uuv/configs/vehicles/seamor.yaml, --profiles, /opt/uuv/configs/dds/profiles_udp.xml,
-              --clock, realtime, --rate, "100"]
+              --clock, realtime, --rate, "100", --arm, --arm-delay, "1.0"]
     healthcheck:
       <<: *health
       test: [CMD, uuv-healthcheck, uuv_plant_simulator]
-
-  thruster_driver:
-    <<: *uuv
-    profiles: [sim]
-    command: [uuv_thruster_driver, --domain, "${UUV_DOMAIN:-42}", --vehicle-id, "${UUV_VEHICLE_ID:-seamor-1}",
-              --vehicle, /opt/uuv/configs/vehicles/seamor.yaml, --profiles, /opt/uuv/configs/dds/profiles_udp.xml,
-              --clock, realtime, --rate, "100",
-              --backend, log, --driver-config, /opt/uuv/configs/vehicle/driver.yaml, --arm, --arm-delay, "1.0"]
-    healthcheck:
-      <<: *health
-      test: [CMD, uuv-healthcheck, uuv_thruster_driver]
 
   # ---- profile vehicle: the hardware backends -------------------------------------------
   # pca9685 instead of serial: --backend pca9685 --device /dev/i2c-1, map /dev/i2c-1 and add

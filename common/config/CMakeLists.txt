@@ -14,6 +14,19 @@ target_link_libraries(uuv_config PUBLIC uuv::core uuv::stack yaml-cpp)
 target_compile_options(uuv_config PRIVATE ${UUV_WARNINGS})
 set_target_properties(uuv_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# uuv::hardware_config — the hardware configuration files with file:line errors: the driver
+# config (thruster table, allocation, thrust curve, device defaults) and the depth-sensor
+# config (pressure, filter, sources). Read by the thruster driver, the plant simulator, the
+# depth sensor and the vehicle emulator alike.
+add_library(uuv_hardware_config
+  src/driver_config.cpp
+  src/sensor_config.cpp
+)
+add_library(uuv::hardware_config ALIAS uuv_hardware_config)
+target_link_libraries(uuv_hardware_config PUBLIC uuv::config uuv::vehicle)
+target_compile_options(uuv_hardware_config PRIVATE ${UUV_WARNINGS})
+set_target_properties(uuv_hardware_config PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # The data files every tool and service finds by default (uuv/config/default_files.hpp):
 # configs/ copied to <build>/share/uuv at every build, next to <build>/bin, and installed
 # to <prefix>/share/uuv. Executables with such defaults depend on uuv_share.

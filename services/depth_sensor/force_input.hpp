@@ -14,7 +14,7 @@
 #include <optional>
 #include <vector>
 
-#include "sensor_config.hpp"
+#include "uuv/config/sensor_config.hpp"
 #include "uuv/config/vehicle_config.hpp"
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/subscriber.hpp"
@@ -24,6 +24,8 @@
 #include "uuv/vehicle/depth_estimator.hpp"
 
 namespace uuv::depth_sensor {
+
+using config::SensorConfig;
 
 /// The depth filter of `cfg` with the vehicle file's a^, b^, N^ [Eqs. 89-92] and water surface as
 /// its model.

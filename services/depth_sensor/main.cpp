@@ -47,10 +47,10 @@
 #include <vector>
 
 #include "force_input.hpp"
-#include "sensor_config.hpp"
 #include "sensor_log.hpp"
 #include "sensor_options.hpp"
 #include "sources.hpp"
+#include "uuv/config/sensor_config.hpp"
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/publisher.hpp"
 #include "uuv/dds/signals.hpp"
@@ -224,10 +224,10 @@ int main(int argc, char** argv) {
           std::fprintf(stderr, "%s: %s\n", ctx.name.c_str(), bad.c_str());
           return 2;
         }
-        depth_sensor::SensorConfig cfg =
+        config::SensorConfig cfg =
             o.sensor_config.empty()
-                ? depth_sensor::SensorConfig{}
-                : depth_sensor::load_sensor_config(o.sensor_config);  // ConfigError -> 2
+                ? config::SensorConfig{}
+                : config::load_sensor_config(o.sensor_config);  // ConfigError -> 2
         if (o.backend == "file" && cfg.kalman.model.enabled) {
           // A recorded dive did not feel the live thrust on the bus: no force input.
           cfg.kalman.model.enabled = false;

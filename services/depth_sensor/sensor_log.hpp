@@ -6,12 +6,14 @@
 
 #include <spdlog/logger.h>
 
-#include "sensor_config.hpp"
+#include "uuv/config/sensor_config.hpp"
 #include "uuv/guard/input_guard.hpp"
 #include "uuv/service/clock.hpp"
 #include "uuv/vehicle/depth_estimator.hpp"
 
 namespace uuv::depth_sensor {
+
+using config::SensorConfig;
 
 class EventLog {
  public:

@@ -3,5 +3,5 @@
 add_executable(uuv_plant_simulator
   main.cpp
 )
-target_link_libraries(uuv_plant_simulator PRIVATE uuv::service uuv::vehicle)
+target_link_libraries(uuv_plant_simulator PRIVATE uuv::service uuv::vehicle uuv::hardware_config)
 target_compile_options(uuv_plant_simulator PRIVATE ${UUV_WARNINGS})

@@ -1,6 +1,7 @@
 // Command line of uuv_plant_simulator (besides the common service options) and the thruster
-// contract it implies: the thruster driver's arming options, the plant, the run length and
-// the lockstep start-up / stall bounds.
+// contract it implies: the thruster driver's own arming options (service::add_arming_options,
+// vehicle::contract_params), the plant, the run length and the lockstep start-up / stall
+// bounds.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -8,9 +9,13 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "uuv/config/driver_config.hpp"
 #include "uuv/config/vehicle_config.hpp"
 #include "uuv/service/runtime.hpp"
+#include "uuv/service/thrust_input.hpp"
 #include "uuv/vehicle/sim_vehicle.hpp"
 
 namespace uuv::sim {
@@ -21,10 +26,8 @@ struct Options {
   std::string trace_file;
   double startup_timeout_s = 30.0, step_timeout_s = 30.0;
   int min_state_readers = 1;
-  bool arm = false;
-  double arm_delay_s = 1.0;
-  double command_watchdog_ms =
-      0;               ///< 0: realtime vehicle::handover_watchdog_ns, lockstep one deadline
+  vehicle::ArmingOptions arming;  ///< --arm, --arm-delay, --command-watchdog (as the driver)
+  std::string driver_config;      ///< --driver-config: the driver's allocation table (optional)
   std::string sensor;  ///< --sensor SPEC (uuv/vehicle/sensor_model.hpp); empty = true depth
 };
 
@@ -36,21 +39,19 @@ inline void apply_sensor(const service::Context& ctx, const Options& o, vehicle:
   ctx.log->info("sensor model: {} -> depth filter (as uuv_depth_sensor)", m.describe());
 }
 
-/// The contract of the simulated thrusters: the vehicle limits, the driver's arming
-/// (without --arm: armed at once), watchdog: --command-watchdog, else realtime deadline + 2
-/// periods (vehicle::handover_watchdog_ns), lockstep one deadline.
+/// The contract of the simulated thrusters, built exactly as the driver builds its own
+/// (vehicle::contract_params): the vehicle limits, the arming options, the watchdog rule and,
+/// with --driver-config, the driver's allocation table (the same status and applied force
+/// as the driver with that file). Its clock: the monotonic clock in realtime, simulated
+/// time in lockstep. Throws config::ConfigError for a bad --driver-config.
 inline vehicle::ContractParams contract_params(const service::Context& ctx, const Options& o) {
-  vehicle::ContractParams p;
-  p.limit_low_n = ctx.vehicle.limits.low_n;
-  p.limit_high_n = ctx.vehicle.limits.high_n;
-  p.arm = true;  // without --arm: armed at once
-  p.arm_delay_ns = o.arm ? stack::from_s(o.arm_delay_s) : 0;
-  p.watchdog_ns = ctx.clock == service::Clock::Lockstep
-                      ? ctx.deadline_ns()
-                      : vehicle::handover_watchdog_ns(ctx.deadline_ns(), ctx.period_ns);
-  if (o.command_watchdog_ms > 0)
-    p.watchdog_ns = static_cast<vehicle::Nanos>(o.command_watchdog_ms * 1e6);
-  return p;
+  const vehicle::ContractClock clock = ctx.clock == service::Clock::Lockstep
+                                           ? vehicle::ContractClock::kSimulated
+                                           : vehicle::ContractClock::kWall;
+  std::vector<vehicle::ThrusterSpec> thrusters;
+  if (!o.driver_config.empty()) thrusters = config::load_driver_config(o.driver_config).thrusters;
+  return vehicle::contract_params(ctx.vehicle.limits.low_n, ctx.vehicle.limits.high_n, o.arming,
+                                  service::contract_timing(ctx, clock), std::move(thrusters));
 }
 
 /// Lockstep: the command reader's own participant (its listener steps the plant and writes
@@ -102,16 +103,11 @@ inline void add_options(CLI::App& app, Options& o) {
                  "run length [s]; 0 = until stopped (floor(S * rate + 1e-9) steps)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--trace", o.trace_file, "trace CSV: k,t,z,v,a,u,neutral");
-  app.add_flag("--arm", o.arm,
-               "as the thruster driver: neutral thrust for --arm-delay s, then armed (without: "
-               "armed at once)");
-  app.add_option("--arm-delay", o.arm_delay_s,
-                 "neutral thrust before arming [s] (lockstep: simulated time)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--command-watchdog", o.command_watchdog_ms,
-                 "neutral thrust when the last command is older than this [ms] (default: realtime "
-                 "deadline + 2 periods, lockstep one deadline of simulated time)")
-      ->check(CLI::PositiveNumber);
+  service::add_arming_options(app, o.arming);
+  app.add_option("--driver-config", o.driver_config,
+                 "the thruster driver's YAML: its allocation table makes the simulated "
+                 "thrusters saturate and report exactly as the driver's (default: no table)")
+      ->check(CLI::ExistingFile);
   app.add_option("--sensor", o.sensor,
                  "depth sensor model: bar30 (2 mm noise, 1 mm quantisation, 80 Hz) and/or "
                  "noise=M,quantisation=M,rate=HZ,latency=S,seed=N; states = the depth filter's "

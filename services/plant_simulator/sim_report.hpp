@@ -63,11 +63,12 @@ inline void write_outputs(service::Report& rep, spdlog::logger& log, const std::
 /// The start line: clock, plant, rate, vehicle, run length, arming.
 inline void log_start(const service::Context& ctx, const Options& o,
                       const std::optional<std::uint64_t>& limit) {
-  ctx.log->info(
-      "{}: {} plant, {:.6g} Hz, vehicle '{}' on domain {}, {}; arming: {}", to_string(ctx.clock),
-      o.plant.model, ctx.rate_hz, ctx.vehicle_id, ctx.domain_id,
-      limit ? fmt::format("{} steps", *limit) : std::string("until stopped"),
-      o.arm ? fmt::format("neutral for {:.3g} s, then armed", o.arm_delay_s) : "armed at once");
+  ctx.log->info("{}: {} plant, {:.6g} Hz, vehicle '{}' on domain {}, {}; arming: {}",
+                to_string(ctx.clock), o.plant.model, ctx.rate_hz, ctx.vehicle_id, ctx.domain_id,
+                limit ? fmt::format("{} steps", *limit) : std::string("until stopped"),
+                o.arming.arm
+                    ? fmt::format("neutral for {:.3g} s, then armed", o.arming.arm_delay_s)
+                    : std::string("never armed (no --arm): neutral thrust for the whole run"));
 }
 
 /// Lockstep: nobody answered state 0 within --startup-timeout (the service exits 1).

@@ -21,10 +21,13 @@
 #include <stdexcept>
 #include <string>
 
-#include "driver_config.hpp"
+#include "uuv/config/driver_config.hpp"
 #include "uuv/vehicle/thruster_contract.hpp"
 
 namespace uuv::driver {
+
+using config::DriverConfig;
+using config::load_driver_config;
 
 /// The contract's output and backend interface (uuv/vehicle/thruster_contract.hpp).
 using vehicle::ThrusterBackend;

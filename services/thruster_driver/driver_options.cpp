@@ -1,6 +1,7 @@
 #include "driver_options.hpp"
 
 #include "serial_port.hpp"
+#include "uuv/service/thrust_input.hpp"
 
 namespace uuv::driver {
 
@@ -31,13 +32,7 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--output", o.output_file,
                  "log backend: CSV file t_ns,commanded_n,applied_n,armed,neutral,"
                  "saturated,mode,command_seq (default: debug-level log lines)");
-  app.add_flag("--arm", o.arm, "arm after --arm-delay s of neutral output (default: never arm)");
-  app.add_option("--arm-delay", o.arm_delay_s, "neutral output before arming [s]")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--command-watchdog", o.command_watchdog_ms,
-                 "neutral output when the last command is older than this [ms] (default: "
-                 "deadline + 2 periods, so a hot-standby handover never passes through neutral)")
-      ->check(CLI::PositiveNumber);
+  service::add_arming_options(app, o.arming);
 }
 
 std::unique_ptr<ThrusterBackend> make_backend(const Options& o,

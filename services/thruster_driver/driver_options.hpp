@@ -10,16 +10,14 @@
 #include <string>
 
 #include "backend.hpp"
-#include "driver_config.hpp"
+#include "uuv/config/driver_config.hpp"
 
 namespace uuv::driver {
 
 struct Options {
   std::string backend = "log";
   std::string output_file;
-  bool arm = false;
-  double arm_delay_s = 1.0;
-  double command_watchdog_ms = 0;  ///< 0: vehicle::handover_watchdog_ns (deadline + 2 periods)
+  vehicle::ArmingOptions arming;  ///< --arm, --arm-delay, --command-watchdog (as the simulator)
   std::string driver_config;
   std::string device;    ///< serial tty / I2C bus; empty: the config's
   int baud = 0;          ///< 0: the config's

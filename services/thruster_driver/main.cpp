@@ -14,9 +14,8 @@
 // on the wall clock at the DDS reception time, lockstep on the stack clock as far as the
 // driver sees it (it reads no state): the stamp of the latest ACCEPTED command (the first
 // command is judged at its own stamp), so a command from the future is rejected and never
-// moves that clock. Watchdog (--command-watchdog MS): realtime deadline + 2 periods
-// (vehicle::handover_watchdog_ns: a hot-standby handover never passes through neutral),
-// lockstep max(deadline, 1 s).
+// moves that clock. The contract's parameters come from vehicle::contract_params, as the
+// simulator's do: the same --arm / --arm-delay / --command-watchdog with the same rule.
 //
 // Backends (backend.hpp, driver_options.hpp): log (default; CSV --output), serial ($PWM to an
 // ESC bridge), pca9685 (I2C); the PWM backends need --driver-config (thruster table,
@@ -47,21 +46,12 @@ namespace {
 using service::mono_ns;
 using stack::Nanos;
 
-constexpr Nanos kLockstepWatchdogNs = 1'000'000'000;  ///< profile periodic_lockstep deadline
-
+/// The contract on the monotonic clock, also in lockstep: real thrusters live in wall time.
 vehicle::ContractParams contract_params(const service::Context& ctx, const Options& o,
                                         const std::optional<DriverConfig>& cfg) {
-  vehicle::ContractParams p;
-  p.limit_low_n = ctx.vehicle.limits.low_n;
-  p.limit_high_n = ctx.vehicle.limits.high_n;
-  p.arm = o.arm;
-  p.arm_delay_ns = stack::from_s(o.arm_delay_s);
-  p.watchdog_ns = ctx.clock == service::Clock::Lockstep
-                      ? std::max(ctx.deadline_ns(), kLockstepWatchdogNs)
-                      : vehicle::handover_watchdog_ns(ctx.deadline_ns(), ctx.period_ns);
-  if (o.command_watchdog_ms > 0) p.watchdog_ns = static_cast<Nanos>(o.command_watchdog_ms * 1e6);
-  if (cfg) p.thrusters = cfg->thrusters;
-  return p;
+  return vehicle::contract_params(ctx.vehicle.limits.low_n, ctx.vehicle.limits.high_n, o.arming,
+                                  service::contract_timing(ctx, vehicle::ContractClock::kWall),
+                                  cfg ? cfg->thrusters : std::vector<vehicle::ThrusterSpec>{});
 }
 
 void log_config(const service::Context& ctx, const Options& o, const DriverConfig& cfg) {
@@ -110,8 +100,8 @@ int run_driver(service::Context& ctx, const Options& o) {
       1e-6 * static_cast<double>(cp.watchdog_ns), cp.limit_low_n, cp.limit_high_n, ctx.vehicle_id,
       ctx.domain_id);
   if (cfg) log_config(ctx, o, *cfg);
-  if (o.arm) {
-    ctx.log->info("arming: neutral output for {:.3g} s, then armed", o.arm_delay_s);
+  if (o.arming.arm) {
+    ctx.log->info("arming: neutral output for {:.3g} s, then armed", o.arming.arm_delay_s);
   } else {
     ctx.log->warn(
         "not armed: output stays neutral (0 N); start with --arm to apply thrust commands");

@@ -34,7 +34,10 @@ class SerialBackend final : public ThrusterBackend {
  public:
   SerialBackend(const std::string& device, int baud, const DriverConfig& cfg,
                 std::shared_ptr<spdlog::logger> log)
-      : port_(open(device, baud)), cfg_(cfg), curve_(cfg.curve), log_(std::move(log)) {
+      : port_(open(device, baud)),
+        cfg_(cfg),
+        encoder_(cfg.curve, cfg.thrusters.size()),
+        log_(std::move(log)) {
     log_->info("serial backend: {} at {} baud, {} thruster(s), $PWM sentence per tick", device,
                baud, cfg_.thrusters.size());
   }
@@ -42,13 +45,8 @@ class SerialBackend final : public ThrusterBackend {
   std::uint64_t errors() const override { return errors_; }
 
   void write(const ThrusterOutput& o) override {
-    vehicle::proto::PwmFrame f;
-    f.seq = seq_++;
-    f.count = cfg_.thrusters.size();
-    const auto pulse = vehicle::pulse_widths_us(o, curve_);
-    for (std::size_t i = 0; i < f.count; ++i) f.pulse_us[i] = pulse[i];
     char buf[vehicle::proto::kMaxSentence];
-    const std::size_t n = vehicle::proto::encode_pwm(f, buf, sizeof buf);
+    const std::size_t n = encoder_.encode(o, buf, sizeof buf);
     if (n == 0 || !port_->write_all(buf, n)) {
       if (errors_++ == 0) {
         log_->warn(
@@ -77,9 +75,8 @@ class SerialBackend final : public ThrusterBackend {
   }
   std::unique_ptr<io::SerialPort> port_;
   DriverConfig cfg_;
-  vehicle::ThrustCurve curve_;
+  vehicle::PwmSentenceEncoder encoder_;
   std::shared_ptr<spdlog::logger> log_;
-  std::uint32_t seq_ = 0;
   std::uint64_t errors_ = 0;
   bool closed_ = false;
 };

@@ -1,17 +1,15 @@
 # uuv_vehicle_emulator: the vehicle's devices (serial ESC bridge, pressure sensor) on
 # pseudo-terminals around the simulator's plant, for hardware-in-the-loop runs of the
 # unchanged vehicle side (configs/launch/hil.yaml, docker/compose.yaml profile hil).
-# It reads the driver's and the depth sensor's config files with their own parsers.
+# It reads the driver's and the depth sensor's config files with their own parsers
+# (uuv::hardware_config).
 # uuv_wait_device: starts a service once the emulator's devices exist.
 add_executable(uuv_vehicle_emulator
   main.cpp
   pty_device.cpp
-  ${PROJECT_SOURCE_DIR}/services/thruster_driver/driver_config.cpp
-  ${PROJECT_SOURCE_DIR}/services/depth_sensor/sensor_config.cpp
 )
-target_include_directories(uuv_vehicle_emulator PRIVATE
-  ${PROJECT_SOURCE_DIR}/services/thruster_driver ${PROJECT_SOURCE_DIR}/services/depth_sensor)
-target_link_libraries(uuv_vehicle_emulator PRIVATE uuv::service uuv::vehicle uuv::ident uuv::config)
+target_link_libraries(uuv_vehicle_emulator PRIVATE uuv::service uuv::vehicle uuv::ident uuv::config
+  uuv::hardware_config)
 target_compile_options(uuv_vehicle_emulator PRIVATE ${UUV_WARNINGS})
 add_dependencies(uuv_vehicle_emulator uuv_share)  # default --driver-config / --sensor-config
 

@@ -35,10 +35,10 @@
 #include <thread>
 #include <utility>
 
-#include "driver_config.hpp"
 #include "pty_device.hpp"
-#include "sensor_config.hpp"
 #include "uuv/config/default_files.hpp"
+#include "uuv/config/driver_config.hpp"
+#include "uuv/config/sensor_config.hpp"
 #include "uuv/config/vehicle_config.hpp"
 #include "uuv/dds/signals.hpp"
 #include "uuv/ident/sensor.hpp"
@@ -165,8 +165,8 @@ int run(service::Context& ctx, Options o) {
     return 2;
   }
   // Config errors (FILE:LINE: KEY: message) are reported by service::run (exit 2).
-  const driver::DriverConfig dc = driver::load_driver_config(o.driver_config);
-  const depth_sensor::SensorConfig sc = depth_sensor::load_sensor_config(o.sensor_config);
+  const config::DriverConfig dc = config::load_driver_config(o.driver_config);
+  const config::SensorConfig sc = config::load_sensor_config(o.sensor_config);
   vehicle::EscBridgeParams ep;
   ep.curve = dc.curve;
   ep.thrusters = dc.thrusters;

@@ -82,7 +82,7 @@ def load_yaml(text):
 COMPOSE_FILES = ("docker/compose.yaml", "docker/compose.udp.yaml")
 PROFILES = (None, "sim", "vehicle", "hil")
 ALWAYS = {"mission_planner", "trajectory_generator", "controller", "recorder"}
-PER_PROFILE = {None: set(), "sim": {"plant_simulator", "thruster_driver"},
+PER_PROFILE = {None: set(), "sim": {"plant_simulator"},
                "vehicle": {"thruster_driver_serial", "depth_sensor"},
                "hil": {"vehicle_emulator", "thruster_driver_hil", "depth_sensor_hil"}}
 PROFILES_OF = {"docker/compose.udp.yaml": (None, "sim", "vehicle")}  # hil: host network only

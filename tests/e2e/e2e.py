@@ -43,6 +43,16 @@ def check(cond, msg):
     print("  ok:", msg)
 
 
+def bench_arming(exe, extra):
+    """The arguments of `exe` with the test bench's arming: the simulated thrusters arm like
+    the driver's, only with --arm, and a case that does not choose its own arming gets them
+    armed at once (--arm --arm-delay 0), as the simulated vehicle of a test bench."""
+    extra = list(extra)
+    if os.path.basename(exe) == "uuv_plant_simulator" and "--arm" not in extra:
+        return ["--arm", "--arm-delay", "0"] + extra
+    return extra
+
+
 class Stack:
     """Starts services, remembers them, and kills them all at the end."""
 
@@ -73,7 +83,8 @@ class Stack:
         return p
 
     def start(self, name, exe, extra=(), vehicle_id="e2e-1", rt_priority=0):
-        cmd = [os.path.join(self.bin, exe)] + self.common(vehicle_id) + list(extra)
+        extra = bench_arming(exe, extra)
+        cmd = [os.path.join(self.bin, exe)] + self.common(vehicle_id) + extra
         if rt_priority:  # SCHED_FIFO as on the vehicle; without the right a warning, normal scheduling
             cmd += ["--rt-priority", str(rt_priority)]
         p = self.popen(name, cmd)

@@ -23,7 +23,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from e2e import Failure, Stack, check, run_cases, mission, read_csv  # noqa: E402
+from e2e import Failure, Stack, bench_arming, check, run_cases, mission, read_csv  # noqa: E402
 
 CASES = {}
 
@@ -53,7 +53,8 @@ class BagStack(Stack):
         return p
 
     def start(self, name, exe, extra=(), vehicle_id="e2e-1"):
-        cmd = [os.path.join(self.bin, exe)] + self.common(vehicle_id) + list(extra)
+        extra = bench_arming(exe, extra)
+        cmd = [os.path.join(self.bin, exe)] + self.common(vehicle_id) + extra
         p = self.popen(name, cmd, self.nice)
         print(f"  started {name} (pid {p.pid}{f', nice {self.nice}' if self.nice else ''}): "
               f"{' '.join(cmd[:1] + list(extra))}")

@@ -50,7 +50,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from e2e import Failure, Recording, Stack, check, mission, read_csv, truthy  # noqa: E402
+from e2e import Failure, Recording, Stack, bench_arming, check, mission, read_csv, truthy  # noqa: E402
 
 SKIP = 77
 CASES = {}
@@ -134,7 +134,8 @@ class NsStack(Stack):
         if common:
             self.profiles = self.ns_profiles[ns]
             cmd += self.common()
-        cmd += list(extra)
+        extra = bench_arming(exe, extra)
+        cmd += extra
         env = dict(os.environ, FASTRTPS_DEFAULT_PROFILES_FILE=self.ns_profiles[ns], **self.env)
         # `ip netns exec` execs the program: the pid (and process group) is the service's.
         p = subprocess.Popen(["ip", "netns", "exec", ns] + cmd, stdout=log, stderr=subprocess.STDOUT,

@@ -22,7 +22,7 @@ V=configs/vehicles/seamor.yaml; P=configs/dds/profiles.xml
 C=(--domain "$dom" --vehicle-id e2e-1 --vehicle "$V" --profiles "$P" --clock realtime --rate 100 --deadline-periods 5.0)
 export FASTRTPS_DEFAULT_PROFILES_FILE=$P
 mkdir -p "$out"
-"$bin/uuv_plant_simulator" "${C[@]}" > "$out/sim.log" 2>&1 & sim=$!
+"$bin/uuv_plant_simulator" "${C[@]}" --arm --arm-delay 0 > "$out/sim.log" 2>&1 & sim=$!
 "$bin/uuv_inject" --domain "$dom" --vehicle-id e2e-1 --vehicle "$V" --profiles "$P" --rate 1000 --duration 1000000 \
   --topics state --wait-real 60 --report "$out/inject.json" > "$out/inject.log" 2>&1 & inj=$!
 python3 -c "while 1: pass" & busy=$!

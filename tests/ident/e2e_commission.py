@@ -50,7 +50,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "e2e"))
-from e2e import Failure, Recording, Stack, check, mission, read_csv, run_cases  # noqa: E402
+from e2e import Failure, Recording, Stack, bench_arming, check, mission, read_csv, run_cases  # noqa: E402
 
 TRUE = {"seamor": (89.0, 52.0, 6.0), "bluerov2": (26.07, 36.99, 2.0), "bluerov2_heavy": (32.18, 190.0, 2.0)}
 GUESS = {"seamor": "bluerov2", "bluerov2": "seamor", "bluerov2_heavy": "seamor"}
@@ -97,7 +97,7 @@ class Run:
 
     def start_service(self, name, exe, vehicle, extra=()):
         self.s.vehicle = vehicle
-        cmd = [os.path.join(self.s.bin, exe)] + self.s.common(VEHICLE_ID) + list(extra)
+        cmd = [os.path.join(self.s.bin, exe)] + self.s.common(VEHICLE_ID) + bench_arming(exe, extra)
         p = self.s.popen(name, cmd, nice=NICE)
         print(f"  [{self.tag}] started {name} (pid {p.pid}) on {os.path.basename(vehicle)}")
 

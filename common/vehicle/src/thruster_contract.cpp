@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+
+#include "uuv/stack/types.hpp"
 
 namespace uuv::vehicle {
 
@@ -34,6 +37,28 @@ std::string ContractParams::validate() const {
 Nanos handover_watchdog_ns(Nanos deadline_ns, Nanos period_ns) noexcept {
   if (deadline_ns <= 0 || period_ns <= 0) return 0;
   return deadline_ns + 2 * period_ns;
+}
+
+Nanos command_watchdog_ns(const ArmingOptions& arming, const ContractTiming& timing) noexcept {
+  if (arming.command_watchdog_ms > 0) {
+    return static_cast<Nanos>(arming.command_watchdog_ms * 1e6);
+  }
+  if (!timing.lockstep) return handover_watchdog_ns(timing.deadline_ns, timing.period_ns);
+  if (timing.clock == ContractClock::kSimulated) return timing.deadline_ns;
+  return std::max(timing.deadline_ns, kLockstepWallWatchdogNs);
+}
+
+ContractParams contract_params(double limit_low_n, double limit_high_n, const ArmingOptions& arming,
+                               const ContractTiming& timing, std::vector<ThrusterSpec> thrusters) {
+  ContractParams p;
+  p.limit_low_n = limit_low_n;
+  p.limit_high_n = limit_high_n;
+  p.arm = arming.arm;
+  // A non-finite delay becomes negative so that ContractParams::validate names it.
+  p.arm_delay_ns = std::isfinite(arming.arm_delay_s) ? stack::from_s(arming.arm_delay_s) : -1;
+  p.watchdog_ns = command_watchdog_ns(arming, timing);
+  p.thrusters = std::move(thrusters);
+  return p;
 }
 
 ThrusterContract::ThrusterContract(ContractParams p, ThrusterBackend& backend)
@@ -140,6 +165,19 @@ std::array<std::uint16_t, kMaxThrusters> pulse_widths_us(const ThrusterOutput& o
     p[i] = out.neutral ? neutral : curve.pulse_us_rounded(out.thrust_n[i]);
   }
   return p;
+}
+
+PwmSentenceEncoder::PwmSentenceEncoder(const ThrustCurveParams& curve, std::size_t channels)
+    : curve_(curve), channels_(channels) {}
+
+std::size_t PwmSentenceEncoder::encode(const ThrusterOutput& out, char* buf, std::size_t cap) {
+  proto::PwmFrame frame;
+  frame.seq = seq_;
+  ++seq_;
+  frame.count = channels_;
+  const std::array<std::uint16_t, kMaxThrusters> pulse = pulse_widths_us(out, curve_);
+  for (std::size_t i = 0; i < channels_ && i < kMaxThrusters; ++i) frame.pulse_us[i] = pulse[i];
+  return proto::encode_pwm(frame, buf, cap);
 }
 
 bool StatusSchedule::due(const ThrusterStatus& s, Nanos now_ns) noexcept {

@@ -41,6 +41,7 @@
 #include <string>
 #include <vector>
 
+#include "uuv/vehicle/line_protocol.hpp"
 #include "uuv/vehicle/thrusters.hpp"
 
 namespace uuv::vehicle {
@@ -74,6 +75,50 @@ struct ContractParams {
 /// inputs give 0 (ContractParams::validate then rejects it).
 Nanos handover_watchdog_ns(Nanos deadline_ns, Nanos period_ns) noexcept;
 
+/// The operator's arming and watchdog choices: the same options, with the same meaning and
+/// defaults, for every thrust consumer (uuv_thruster_driver and uuv_plant_simulator:
+/// --arm, --arm-delay, --command-watchdog). Without `arm` the thrusters are never armed,
+/// whether they are real or simulated.
+struct ArmingOptions {
+  bool arm = false;                ///< false: neutral output for the whole run
+  double arm_delay_s = 1.0;        ///< neutral output after start, before arming [s], >= 0
+  double command_watchdog_ms = 0;  ///< > 0: the command watchdog [ms]; 0: the timing's rule
+};
+
+/// The clock the contract's arm delay and watchdog run on.
+enum class ContractClock : std::uint8_t {
+  kWall,       ///< the monotonic clock: hardware, and the realtime simulator
+  kSimulated,  ///< simulated time: the lockstep simulator (arming and watchdog deterministic)
+};
+
+/// When commands are expected: the command reader's timing as the service runs it.
+struct ContractTiming {
+  bool lockstep = false;
+  Nanos period_ns = 10'000'000;    ///< control period [ns]
+  Nanos deadline_ns = 25'000'000;  ///< requested deadline of the command reader [ns]
+  ContractClock clock = ContractClock::kWall;
+};
+
+/// The lockstep wall-clock bound: the periodic_lockstep profile's deadline. In lockstep
+/// commands come at the stack's pace, not the period's, so a wall-clock watchdog of a few
+/// periods would fire whenever the stack is slower than real time.
+inline constexpr Nanos kLockstepWallWatchdogNs = 1'000'000'000;
+
+/// The command watchdog, one rule for every consumer:
+///  - an explicit command_watchdog_ms wins;
+///  - realtime: handover_watchdog_ns(deadline, period) (a hot-standby handover never passes
+///    through neutral);
+///  - lockstep on simulated time: one deadline of simulated time (the simulator steps once
+///    per answered state, so it sees a gap only when commands are rejected);
+///  - lockstep on the wall clock: max(deadline, kLockstepWallWatchdogNs).
+Nanos command_watchdog_ns(const ArmingOptions& arming, const ContractTiming& timing) noexcept;
+
+/// The ONE construction of the contract's parameters (the driver and the simulator both
+/// call it): the vehicle's thrust limits, the arming options, the watchdog rule above and
+/// the optional allocation table of the driver config.
+ContractParams contract_params(double limit_low_n, double limit_high_n, const ArmingOptions& arming,
+                               const ContractTiming& timing, std::vector<ThrusterSpec> thrusters);
+
 /// What the backend gets on every tick.
 struct ThrusterOutput {
   Nanos t_ns = 0;                      ///< the caller's clock at this tick [ns]
@@ -94,6 +139,24 @@ struct ThrusterOutput {
 /// curve.pulse_us_rounded(thrust_n[i]). Entries beyond out.thrusters are 0.
 std::array<std::uint16_t, kMaxThrusters> pulse_widths_us(const ThrusterOutput& out,
                                                          const ThrustCurve& curve);
+
+/// The serial ESC bridge's sentence of one output, `$PWM,<seq>,<us_1>..<us_n>*HH`
+/// (line_protocol.hpp) with the pulse widths of pulse_widths_us, seq counting from 0: what
+/// the thruster driver's serial backend writes, and what a test feeds the ESC bridge
+/// emulation with.
+class PwmSentenceEncoder {
+ public:
+  /// Throws std::invalid_argument for an invalid curve.
+  PwmSentenceEncoder(const ThrustCurveParams& curve, std::size_t channels);
+  /// Encodes `out` into buf; returns the length (0 when it does not fit). The sequence
+  /// number advances on every call, also on a failed one (the bridge counts the gap).
+  std::size_t encode(const ThrusterOutput& out, char* buf, std::size_t cap);
+
+ private:
+  ThrustCurve curve_;
+  std::size_t channels_;
+  std::uint32_t seq_ = 0;
+};
 
 /// Where the output of each tick goes: a hardware transport (log, serial, pca9685) or the
 /// simulated plant. A backend only transports the already-limited output; it owns no

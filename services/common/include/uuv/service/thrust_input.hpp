@@ -82,4 +82,31 @@ class ThrustInput {
   dds::WriterStats by_writer_;
 };
 
+/// --arm, --arm-delay, --command-watchdog: the one set of arming options of every thrust
+/// consumer (the thruster driver and the plant simulator), with the same help and defaults.
+inline void add_arming_options(CLI::App& app, vehicle::ArmingOptions& a) {
+  app.add_flag("--arm", a.arm,
+               "arm after --arm-delay s of neutral output (default: never arm, output stays "
+               "neutral)");
+  app.add_option("--arm-delay", a.arm_delay_s,
+                 "neutral output before arming [s] (lockstep simulator: simulated time)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--command-watchdog", a.command_watchdog_ms,
+                 "neutral output when the last accepted command is older than this [ms] "
+                 "(default: realtime deadline + 2 periods, so a hot-standby handover never "
+                 "passes through neutral; lockstep one deadline of simulated time in the "
+                 "simulator, max(deadline, 1 s) of wall time in the driver)")
+      ->check(CLI::PositiveNumber);
+}
+
+/// The contract timing of this service on `clock` (vehicle::command_watchdog_ns's rule).
+inline vehicle::ContractTiming contract_timing(const Context& ctx, vehicle::ContractClock clock) {
+  vehicle::ContractTiming t;
+  t.lockstep = ctx.clock == Clock::Lockstep;
+  t.period_ns = ctx.period_ns;
+  t.deadline_ns = ctx.deadline_ns();
+  t.clock = clock;
+  return t;
+}
+
 }  // namespace uuv::service

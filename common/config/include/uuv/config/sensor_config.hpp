@@ -30,7 +30,7 @@
 #include "uuv/vehicle/depth_filter.hpp"
 #include "uuv/vehicle/pressure.hpp"
 
-namespace uuv::depth_sensor {
+namespace uuv::config {
 
 struct SensorConfig {
   vehicle::PressureParams pressure;
@@ -51,4 +51,4 @@ struct SensorConfig {
 SensorConfig load_sensor_config(const std::string& path);
 SensorConfig parse_sensor_config(const std::string& yaml_text, const std::string& name);
 
-}  // namespace uuv::depth_sensor
+}  // namespace uuv::config

@@ -31,7 +31,7 @@
 
 #include "uuv/vehicle/thrusters.hpp"
 
-namespace uuv::driver {
+namespace uuv::config {
 
 struct DriverConfig {
   vehicle::ThrustCurveParams curve;
@@ -48,4 +48,4 @@ struct DriverConfig {
 DriverConfig load_driver_config(const std::string& path);
 DriverConfig parse_driver_config(const std::string& yaml_text, const std::string& name);
 
-}  // namespace uuv::driver
+}  // namespace uuv::config

@@ -1,11 +1,11 @@
-#include "driver_config.hpp"
+#include "uuv/config/driver_config.hpp"
 
 #include <sstream>
 
 #include "uuv/config/yaml_util.hpp"
 #include "uuv/vehicle/pca9685.hpp"
 
-namespace uuv::driver {
+namespace uuv::config {
 namespace {
 
 using config::Node;
@@ -111,4 +111,4 @@ DriverConfig parse_driver_config(const std::string& text, const std::string& nam
 
 DriverConfig load_driver_config(const std::string& path) { return read(config::parse_file(path)); }
 
-}  // namespace uuv::driver
+}  // namespace uuv::config

@@ -1,10 +1,10 @@
-#include "sensor_config.hpp"
+#include "uuv/config/sensor_config.hpp"
 
 #include <sstream>
 
 #include "uuv/config/yaml_util.hpp"
 
-namespace uuv::depth_sensor {
+namespace uuv::config {
 namespace {
 
 using config::Node;
@@ -89,4 +89,4 @@ SensorConfig parse_sensor_config(const std::string& text, const std::string& nam
 
 SensorConfig load_sensor_config(const std::string& path) { return read(config::parse_file(path)); }
 
-}  // namespace uuv::depth_sensor
+}  // namespace uuv::config
