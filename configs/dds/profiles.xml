@@ -27,12 +27,11 @@
       Transport: UDPv4 only (loopback included), no shared memory.
       Fast DDS 2.9.1's shared-memory transport does not reliably recover when a process is
       killed (kill -9, a crash, power loss of a payload computer) and restarted (likely cause:
-      its port segments outlive the process): the restarted controller sometimes never matched
-      the setpoint writer (its reader stayed unmatched while the writer reported a match), so
-      it stayed IDLE. Measured here with kill -9 / restart 0.3 s later, 25 cycles per
-      transport: SHM 1 failure and 3-5 s to tracking, UDP 0 failures and 2.2-2.8 s (bounded by
-      the 3 s lease below); tests/e2e restart_controller_repeatedly: SHM 1 of 15 failed. Cf. eProsima/Fast-DDS#2057,
-      #2811, #5053. UDP over loopback was also faster in the bare ping-pong of `make bench`.
+      its port segments outlive the process): a restarted controller could stay unmatched to
+      the setpoint writer (its reader unmatched while the writer reported a match) and IDLE.
+      Over UDP restarts match every time (tests/e2e restart_controller_repeatedly); UDP over
+      loopback is not slower in the bare ping-pong of `make bench`. Cf. eProsima/Fast-DDS#2057,
+      #2811, #5053 (docs/decisions.md, "UDP only").
       To try SHM anyway on one host: delete <userTransports> and <useBuiltinTransports> below.
     -->
     <transport_descriptors>
@@ -167,12 +166,10 @@
       Acknowledgements bound the speed: a KEEP_ALL writer whose instance holds 32 unacknowledged
       samples blocks in write() until the readers acknowledge (Fast DDS 2.9 sends no heartbeat
       for that; it waits for the periodic one), and a reader answers a heartbeat only after its
-      heartbeatResponseDelay (default 5 ms). With the old 10 ms heartbeat that made every write
-      after 32 steps wait up to 10 + 5 ms: the bare lockstep round trip (uuv_dds_pingpong
-      lockstep) was capped at ~32 samples per 15 ms, i.e. 20-25x real time at 100 Hz, whatever
-      the CPU. Now: heartbeat every 2 ms while samples are unacknowledged (none when all are),
-      readers answer at once (heartbeatResponseDelay 0), a requested re-send goes out at once
-      (nackResponseDelay 0): measured floor 60-100x. Simulated time may run slower or faster
+      heartbeatResponseDelay (default 5 ms): a slow periodic heartbeat would cap the lockstep
+      round trip whatever the CPU. So: heartbeat every 2 ms while samples are unacknowledged
+      (none when all are), readers answer at once (heartbeatResponseDelay 0), a requested
+      re-send goes out at once (nackResponseDelay 0). Simulated time may run slower or faster
       than wall time, so the deadline (wall clock) below is only what a tool using the bare
       profile offers; the services request and offer none in lockstep
       (service::periodic_endpoint: Fast DDS 2.9 restarts a deadline timer on every sample).

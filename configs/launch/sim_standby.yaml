@@ -4,7 +4,7 @@
 # writer's. When the primary dies or hangs it misses the consumers' deadline (2.5 periods)
 # and the standby's commands are applied from the next one; when the primary comes back it
 # owns the instance again. The standby is not required: the launch goes on without it.
-# Measured by bench/secure_bench.py --standby (kill -9 / SIGSTOP of the primary).
+# bench/secure_bench.py --standby-trials measures the handovers (kill -9 / SIGSTOP of the primary).
 # Loaded by uuv::config::load_launch; paths are relative to this file's directory.
 # In args, ${vehicle} ${profiles} ${mission} ${domain_id} ${vehicle_id} ${clock}
 # ${control_rate_hz} ${launch_dir} are replaced by the resolved values.

@@ -13,7 +13,7 @@
 #                               or  ->  --backend pca9685  (I2C PWM board, pca9685.device /dev/i2c-1)
 #   depth_sensor:    --backend file, --csv FILE  ->  --backend serial, --device /dev/ttyUSB1
 #                    (the sensor's microcontroller; --baud 115200)
-# Failsafes on this side (services/README.md): generator lost (topside or link down) ->
+# Failsafes on this side (docs/failsafes.md): generator lost (topside or link down) ->
 # the controller flies the active plan to its end and holds its end depth (HOLD;
 # --on-generator-loss surface: 0 N instead); commands lost -> the driver outputs
 # neutral thrust; sensor dropout -> no states -> the controller commands 0 N.

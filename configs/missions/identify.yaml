@@ -1,6 +1,6 @@
 # Commissioning excitation mission: fly it, record it (uuv_bag record), then
 #   uuv_ident RECORDING.mcap --vehicle-id ID --vehicle GUESS.yaml -o IDENTIFIED.yaml
-# identifies a, b and N (README, "Commissioning"). Loaded by uuv::config::load_mission.
+# identifies a, b and N (docs/commissioning.md). Loaded by uuv::config::load_mission.
 #
 # Only the existing leg types, inside the safe band 1-8 m (start at the surface), with the
 # normal failsafes of every mission (timeouts, the controller's watchdogs). What each leg

@@ -1,7 +1,7 @@
 # DDS-Security policy of the stack: which service may publish and subscribe which topic.
 # `uuv_keys init KEYSTORE` turns it into the signed governance document and
 # `uuv_keys add KEYSTORE SERVICE` into that service's signed permissions document
-# (services/keys/README.md). A service name is the `name:` of the service in the launch file
+# (docs/security.md). A service name is the `name:` of the service in the launch file
 # (its DDS identity); a topic not granted here cannot be published / subscribed by a secured
 # participant, and every topic a secured participant creates must be listed under `topics`.
 #

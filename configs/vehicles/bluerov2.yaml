@@ -7,7 +7,7 @@
 #   quadratic term dominates above ~0.15 m/s); uuv_ident lumps it into b and N.
 #   Checked against the same values in the public Simulink model of the thesis'
 #   group, github.com/OsloMet-OceanLab/BlueROV2 (BlueRov_m_script.m: m_t = 11.5, W = 112.8,
-#   B = 114.8, Z_wdot = -14.57, Zw = -5.18, Zww = -36.99; README cites Wu 2018).
+#   B = 114.8, Z_wdot = -14.57, Zw = -5.18, Zww = -36.99; docs/commissioning.md cites Wu 2018).
 # Thrust: two vertical T200 (Blue Robotics datasheet at 16 V: ~51 N forward, ~40 N reverse
 # each); the limits keep a margin for the battery sag. Not flown on a real vehicle here:
 # the test vehicle of tests/ident (synthetic dives) and a starting guess for commissioning.
