@@ -8,9 +8,10 @@ bin directory first on PATH and the repository root in $UUV_REPO. A block that e
 (or runs longer than --timeout) fails the test, which names FILE:LINE of the block and prints
 its output.
 
-It also checks that every relative link of those files names an existing file (the files
-`make results` generates, docs/results.md and docs/figures/, are exempt), and that each file
-has at most one marker per block (a marker not followed by a shell fence is an error).
+It also checks that every relative link of those files names an existing file and, for a
+link to a heading of a markdown file, an existing heading (the files `make results`
+generates, docs/results.md and docs/figures/, are exempt), and that every marker is followed
+by a shell fence.
 
 Exit codes: 0 every block passed, 1 a block or a link failed, 2 bad arguments.
 """
@@ -97,17 +98,30 @@ def outside_code(lines):
             yield index + 1, text
 
 
+def anchors(path):
+    """The anchors GitHub gives the headings of a markdown file."""
+    found = set()
+    counts = {}
+    for _, text in outside_code(path.read_text(encoding="utf-8").splitlines()):
+        match = re.match(r"^#{1,6}\s+(.*?)\s*#*\s*$", text)
+        if not match:
+            continue
+        slug = re.sub(r"[^\w\- ]", "", match.group(1).lower()).replace(" ", "-")
+        n = counts.get(slug, 0)
+        counts[slug] = n + 1
+        found.add(slug if n == 0 else f"{slug}-{n}")
+    return found
+
+
 def check_links(path, rel, repo):
     errors = []
     lines = path.read_text(encoding="utf-8").splitlines()
     for number, text in outside_code(lines):
         for target in LINK.findall(text):
-            if re.match(r"^[a-z][a-z0-9+.-]*:", target) or target.startswith("#"):
+            if re.match(r"^[a-z][a-z0-9+.-]*:", target):
                 continue
-            file_part = target.split("#", 1)[0]
-            if not file_part:
-                continue
-            resolved = (path.parent / file_part).resolve()
+            file_part, _, anchor = target.partition("#")
+            resolved = (path.parent / file_part).resolve() if file_part else path.resolve()
             try:
                 in_repo = resolved.relative_to(repo.resolve()).as_posix()
             except ValueError:
@@ -117,6 +131,9 @@ def check_links(path, rel, repo):
                 continue
             if not resolved.exists():
                 errors.append(f"{rel}:{number}: link '{target}' names no file ({in_repo})")
+                continue
+            if anchor and resolved.suffix == ".md" and anchor not in anchors(resolved):
+                errors.append(f"{rel}:{number}: link '{target}': {in_repo} has no heading #{anchor}")
     return errors
 
 
