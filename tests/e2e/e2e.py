@@ -306,8 +306,8 @@ def run_mission_realtime(args, tmp, legs, report_name="mission.json", extra_sim=
     m = mission(tmp, legs)
     report = os.path.join(tmp, report_name)
     try:
-        s.start("plant_simulator", "uuv_plant_simulator", ["--trace", os.path.join(tmp, "sim.csv")] + list(extra_sim))
-        s.start("thruster_driver", "uuv_thruster_driver", ["--arm", "--arm-delay", "0.2", "--output", os.path.join(tmp, "driver.csv")])
+        s.start("plant_simulator", "uuv_plant_simulator",
+                ["--arm", "--arm-delay", "0.2", "--trace", os.path.join(tmp, "sim.csv")] + list(extra_sim))
         s.start("controller", "uuv_controller")
         s.start("trajectory_generator", "uuv_trajectory_generator")
         s.start("mission_planner", "uuv_mission_planner", ["--mission", m, "--report", report])
@@ -341,7 +341,6 @@ def demo_mission_realtime(args, tmp):
     try:
         rec.start()
         s.start("plant_simulator", "uuv_plant_simulator", rt_priority=rt)
-        s.start("thruster_driver", "uuv_thruster_driver", ["--arm", "--arm-delay", "0.2"], rt_priority=rt)
         s.start("controller", "uuv_controller", rt_priority=rt)
         s.start("trajectory_generator", "uuv_trajectory_generator", rt_priority=rt)
         s.start("mission_planner", "uuv_mission_planner", ["--mission", launch, "--report", report], rt_priority=rt)
@@ -395,12 +394,10 @@ def kill_controller(args, tmp):
     s = Stack(args, tmp)
     deadline_ns = int(s.deadline_periods * 1e9 / s.rate)
     m = mission(tmp, [{"depth": 12.0, "mode": "time-optimal", "hold": 1.0, "timeout": 60}])
-    driver_csv = os.path.join(tmp, "driver.csv")
-    rec = Recording(s, topics=["uuv/vehicle_state"])
+    rec = Recording(s, topics=["uuv/vehicle_state", "uuv/thruster_status"])
     try:
         rec.start()
-        s.start("plant_simulator", "uuv_plant_simulator", ["--trace", os.path.join(tmp, "sim.csv")])
-        s.start("thruster_driver", "uuv_thruster_driver", ["--arm", "--arm-delay", "0.2", "--output", driver_csv])
+        s.start("plant_simulator", "uuv_plant_simulator", ["--arm", "--arm-delay", "0.2", "--trace", os.path.join(tmp, "sim.csv")])
         s.start("controller", "uuv_controller")
         s.start("trajectory_generator", "uuv_trajectory_generator")
         s.start("mission_planner", "uuv_mission_planner", ["--mission", m])
@@ -412,16 +409,19 @@ def kill_controller(args, tmp):
         s.start("controller", "uuv_controller")
         rc = s.wait("mission_planner", 120)
         check(rc == 0, f"mission completed after the controller restart (exit {rc})\n{s.tail('mission_planner')}")
+        rec.stop()
     finally:
         s.stop_all()
-    rows = read_csv(driver_csv)
+    # The thrusters' own word (uuv/thruster_status, published at once on a change of neutral,
+    # stamped with the wall clock like t_kill).
+    rows = [dict(r, t_ns=r["stamp_ns"]) for r in rec.rows("uuv/thruster_status")]
     t_neutral = first_after(rows, t_kill, lambda r: truthy(r["neutral"]))
-    check(t_neutral is not None, "driver went neutral after the kill")
+    check(t_neutral is not None, "the thrusters went neutral after the kill")
     dt = (t_neutral - t_kill) / 1e6
     check(t_neutral - t_kill <= 2 * deadline_ns,
-          f"driver neutral {dt:.1f} ms after kill -9 (two deadline periods = {2 * deadline_ns / 1e6:.0f} ms)")
+          f"thrusters neutral {dt:.1f} ms after kill -9 (two deadline periods = {2 * deadline_ns / 1e6:.0f} ms)")
     t_back = first_after(rows, t_neutral, lambda r: not truthy(r["neutral"]))
-    check(t_back is not None, "driver resumed after the restart")
+    check(t_back is not None, "the thrusters resumed after the restart")
 
 
 @case
@@ -432,13 +432,11 @@ def kill_generator(args, tmp):
     completes."""
     s = Stack(args, tmp)
     m = mission(tmp, [{"depth": 12.0, "mode": "time-optimal", "hold": 1.0, "timeout": 60}])
-    driver_csv = os.path.join(tmp, "driver.csv")
     sim_csv = os.path.join(tmp, "sim.csv")
     rec = Recording(s, topics=["uuv/vehicle_state", "uuv/thrust_command"])
     try:
         rec.start()
-        s.start("plant_simulator", "uuv_plant_simulator", ["--trace", sim_csv])
-        s.start("thruster_driver", "uuv_thruster_driver", ["--arm", "--arm-delay", "0.2", "--output", driver_csv])
+        s.start("plant_simulator", "uuv_plant_simulator", ["--arm", "--arm-delay", "0.2", "--trace", sim_csv])
         s.start("controller", "uuv_controller")
         s.start("trajectory_generator", "uuv_trajectory_generator")
         s.start("mission_planner", "uuv_mission_planner", ["--mission", m])
@@ -638,13 +636,13 @@ def restart_controller_repeatedly(args, tmp):
     tracking = lambda rs: any(r["mode"] == "TRACKING" for r in rs)  # noqa: E731
     try:
         rec.start()
-        s.start("plant_simulator", "uuv_plant_simulator")
-        s.start("thruster_driver", "uuv_thruster_driver", ["--arm", "--arm-delay", "0.2"])
+        s.start("plant_simulator", "uuv_plant_simulator", ["--arm", "--arm-delay", "0.2"])
         s.start("controller", "uuv_controller")
         s.start("trajectory_generator", "uuv_trajectory_generator")
         s.start("mission_planner", "uuv_mission_planner", ["--mission", m])
-        rec.wait_rows("uuv/thrust_command", tracking, 30, "controller TRACKING before the first kill")
-        check(True, "controller tracking before the first kill (recorded TRACKING commands)")
+        before = rec.wait_rows("uuv/thrust_command", tracking, 30, "controller TRACKING before the first kill")
+        check(tracking(before), f"controller tracking before the first kill "
+                                f"({sum(r['mode'] == 'TRACKING' for r in before)} recorded TRACKING commands)")
         for i in range(cycles):
             s.kill("controller")
             time.sleep(0.3)

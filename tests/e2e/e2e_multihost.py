@@ -2,8 +2,8 @@
 """Multi-host end-to-end test (ctest labels `dds;e2e;multihost`, domains 95-99): the vehicle
 and the topside computer as two Linux network namespaces joined by a veth pair, UDP only.
 
-  vehicle ns  uuvA-<pid>  10.231.<domain>.1/24  plant simulator, thruster driver (log
-                                               backend, --output CSV), controller
+  vehicle ns  uuvA-<pid>  10.231.<domain>.1/24  plant simulator (the thrusters, the plant and
+                                               the sensor: --trace CSV), controller
   topside ns  uuvB-<pid>  10.231.<domain>.2/24  mission planner, trajectory generator,
                                                recorder (uuv_bag record, when built),
                                                discovery server (case discovery_server)
@@ -23,7 +23,7 @@ must be rediscovered). With the generator on the topside its plan writer loses i
 liveliness (lease 1 s) and the controller, still fed with states by the simulator next to it,
 goes HOLD: it flies the active plan to its end and holds its end depth. Checked on data (a
 recorder in the vehicle namespace, uuv_bag record of uuv/thrust_command; the simulator's
---trace; the driver's --output): the controller's commands go TRACKING -> HOLD within 4.5 s of
+--trace, whose per-step `neutral` is the thrusters' output): the controller's commands go TRACKING -> HOLD within 4.5 s of
 the cut in the multicast case (the participant lease of 3 s: Fast DDS 2.9 lets the other
 alive writers of a participant mask its dead plan writer until then; through a discovery
 server the client keeps the generator for the whole cut, so there the label stays TRACKING
@@ -31,7 +31,7 @@ and only the behaviour is checked, measured between the command's DDS source tim
 the wall time just before the `ip link` command), no FAILSAFE_NO_STATE while cut (except inside a stall of the simulator process
 itself: consecutive states stamped a deadline apart at the source, which a loaded host
 causes before, during and after a cut alike), the simulated vehicle flies on towards 10 m
-(never back up, never past it) while the link is down, the driver stays active (not neutral), and after
+(never back up, never past it) while the link is down, the thrusters stay active (not neutral), and after
 `ip link set <veth> up` the commands are TRACKING again and the mission completes.
 
 Requires root and `ip netns` (iproute2); otherwise exits 77 (ctest SKIP_RETURN_CODE). Every
@@ -211,14 +211,11 @@ def run_case(args, tmp, discovery_server):
         m = mission(tmp, [{"depth": 10.0, "mode": "energy-saving", "hold": 1.0, "timeout": 90},
                           {"depth": 2.0, "mode": "time-optimal", "hold": 1.0, "timeout": 60}])
         sim_csv = os.path.join(tmp, "sim.csv")
-        driver_csv = os.path.join(tmp, "driver.csv")
         report = os.path.join(tmp, "mission.json")
         V, T = net.ns_vehicle, net.ns_topside
         # The vehicle's own record of its controller's commands: the link cut does not touch it.
         rec = NsRecording(s, V, "recorder_vehicle", ["uuv/thrust_command"]).start()
-        s.start_in(V, "plant_simulator", "uuv_plant_simulator", ["--trace", sim_csv])
-        s.start_in(V, "thruster_driver", "uuv_thruster_driver",
-                   ["--backend", "log", "--arm", "--arm-delay", "0.2", "--output", driver_csv])
+        s.start_in(V, "plant_simulator", "uuv_plant_simulator", ["--arm", "--arm-delay", "0.2", "--trace", sim_csv])
         s.start_in(V, "controller", "uuv_controller")
         s.start_in(T, "trajectory_generator", "uuv_trajectory_generator")
         bag = os.path.join(args.bin, "uuv_bag")
@@ -322,15 +319,20 @@ def run_case(args, tmp, discovery_server):
     check(not lost, f"no other mode while cut (modes while cut {lost or 'ok'})")
     again = [r for r in cmds if src(r) > t_restore_ns and r["mode"] == "TRACKING"]
     check(len(again) > 0, f"TRACKING the topside's setpoints again after the restore ({len(again)} commands)")
-    rows = read_csv(driver_csv)
+    # The simulator's steps on the wall clock: step k is stamped stamp0 + k periods (its
+    # realtime grid), and every recorded command names the step and stamp it answers.
+    period_ns = int(1e9 / s.rate)
+    stamp0 = next((int(r["state_stamp_ns"]) - int(r["state_step_k"]) * period_ns for r in cmds), None)
+    check(stamp0 is not None, "the recorded commands name the simulator's steps")
+    rows = read_csv(sim_csv)
     t0, t1 = int((t_cut + 0.5) * 1e9), int((t_restore - 0.2) * 1e9)
-    during = [r for r in rows if t0 <= int(r["t_ns"]) <= t1]
+    during = [r for r in rows if stamp0 is not None and t0 <= stamp0 + int(r["k"]) * period_ns <= t1]
     neutral = sum(1 for r in during if truthy(r["neutral"]))
     # Generous: on a loaded 2-core machine a short command gap (> one 100 ms deadline) can
-    # occur at the driver when the remote participants' leases expire (~3 s into the cut);
-    # the driver then outputs neutral for a few ticks and resumes. The hold is what matters.
+    # occur at the thrusters when the remote participants' leases expire (~3 s into the cut);
+    # they then output neutral for a few steps and resume. The hold is what matters.
     check(len(during) > 100 and neutral <= 0.1 * len(during),
-          f"driver kept applying the controller's hold thrust while cut ({len(during)} ticks, "
+          f"the thrusters kept applying the controller's hold thrust while cut ({len(during)} steps, "
           f"{neutral} neutral)")
     if "recorder" in s.procs:
         check(os.path.exists(bag_file) and os.path.getsize(bag_file) > 0,

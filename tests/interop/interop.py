@@ -99,8 +99,7 @@ def cyclone_goal(args, tmp):
     try:
         # The services of configs/launch/sim.yaml without the planner (the client is the
         # planner here) and the recorder.
-        s.start("plant_simulator", "uuv_plant_simulator", vehicle_id=vehicle)
-        s.start("thruster_driver", "uuv_thruster_driver", ["--arm", "--arm-delay", "0.2"], vehicle_id=vehicle)
+        s.start("plant_simulator", "uuv_plant_simulator", ["--arm", "--arm-delay", "0.2"], vehicle_id=vehicle)
         s.start("controller", "uuv_controller", vehicle_id=vehicle)
         s.start("trajectory_generator", "uuv_trajectory_generator", vehicle_id=vehicle)
         cmd = [client, "--domain", str(args.domain), "--vehicle-id", vehicle, "--depth", str(depth),
