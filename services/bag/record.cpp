@@ -161,11 +161,12 @@ std::int64_t duration_ns(const eprosima::fastrtps::Duration_t& d) {
          static_cast<std::int64_t>(d.nanosec);
 }
 
-std::string qos_yaml(bool reliable, bool transient_local, bool keyed, std::int64_t deadline_ns) {
+std::string qos_yaml(bool reliable, bool transient_local, bool exclusive, bool keyed,
+                     std::int64_t deadline_ns) {
   std::ostringstream s;
   s << "reliability: " << (reliable ? "true" : "false") << "\n"
     << "durability: " << (transient_local ? "true" : "false") << "\n"
-    << "ownership: false\n"
+    << "ownership: " << (exclusive ? "true" : "false") << "\n"
     << "keyed: " << (keyed ? "true" : "false") << "\n"
     << "deadline_ns: " << deadline_ns << "\n";
   return s.str();
@@ -413,6 +414,7 @@ int record(const Common& c, const RecordOptions& o) {
       }
       const bool reliable = rq.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS;
       const bool transient = rq.durability().kind != fdds::VOLATILE_DURABILITY_QOS;
+      const bool exclusive = rq.ownership().kind == fdds::EXCLUSIVE_OWNERSHIP_QOS;
       rq.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
       rq.resource_limits().max_instances = 32;
       rq.resource_limits().max_samples_per_instance = 20000;  // allocated as needed
@@ -427,7 +429,7 @@ int record(const Common& c, const RecordOptions& o) {
         schema_ids[type_name] = writer->add_schema(type_name, "omgidl", idl);
       }
       std::map<std::string, std::string> meta;
-      meta["qos"] = qos_yaml(reliable, transient, true, deadline);
+      meta["qos"] = qos_yaml(reliable, transient, exclusive, true, deadline);
       meta["qos_class"] = std::string(dds::qos_class_name(cls));
       meta["reader_profile"] = reader_profile;
       meta["writer_profile"] = dds::profile_name(cls, dds::Role::kWriter);

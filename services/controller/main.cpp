@@ -3,7 +3,7 @@
 //   uuv_controller [common options] [--dispatch listener|loop] [--on-generator-loss hold|surface]
 //                  [--stall-warn S] [--stall-timeout S] [--report FILE]
 //
-// A thin shell over uuv::stack::ControllerCore (protocol: services/README.md):
+// A thin shell over uuv::stack::ControllerCore (protocol: docs/services.md):
 //  - every state passes its uuv::guard first (on the stack clock) and every plan its layout
 //    check (dds::plan_from_msg: "malformed"), the vehicle's envelope (guard::check_plan) and
 //    a decision time no later than the stack clock's future bound ("future");

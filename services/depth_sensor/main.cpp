@@ -1,5 +1,5 @@
 // uuv_depth_sensor — the vehicle's depth state publisher: replaces uuv_plant_simulator's
-// sensor side on the vehicle (services/README.md, "Depth sensor").
+// sensor side on the vehicle (docs/hardware-in-the-loop.md, docs/services.md).
 //
 // Pipeline: pressure source (--backend serial | file, sources.hpp) -> range check ->
 // z = (p - p_surface) / (rho g) (uuv/vehicle/pressure.hpp) -> Kalman filter

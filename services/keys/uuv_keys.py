@@ -32,6 +32,7 @@ import datetime as dt
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 
@@ -523,4 +524,7 @@ def main(argv):
 
 
 if __name__ == "__main__":
+    # A reader that closes the pipe early (`uuv_keys list KS | head`) ends the output, not the
+    # program with a traceback: the default SIGPIPE action, as for any Unix filter.
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     sys.exit(main(sys.argv[1:]))

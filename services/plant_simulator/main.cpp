@@ -1,12 +1,12 @@
 // uuv_plant_simulator — the simulated vehicle: it presents exactly the hardware's interface
-// and runs INSTEAD of the thruster driver and the depth sensor (services/README.md).
+// and runs INSTEAD of the thruster driver and the depth sensor (docs/services.md).
 //  - thrust: vehicle::SimVehicle = the driver's vehicle::ThrusterInterface (trust boundary,
 //    contract: --arm / --arm-delay, lifecycle, watchdog, one clamp; uuv/thruster_status).
 //  - sensor: uuv/vehicle_state k stamped on the nominal grid, step_k = k, seq = k + 1.
 // Realtime: state k goes out once its stamp is past (SimVehicle::catch_up). Lockstep: waits for the
 // ACCEPTED answer to state k, never substitutes a step (wall time: only the StallDetector), steps
 // in the command reader's DDS listener, which has its own participant (sim_lockstep.hpp;
-// services/README.md: Lockstep). Outputs: --trace (sim_trace.hpp), --report and the summary line
+// docs/clocks-and-lockstep.md). Outputs: --trace (sim_trace.hpp), --report and the summary line
 // (sim_report.hpp).
 #include <algorithm>
 #include <chrono>

@@ -1,4 +1,4 @@
-// uuv_thruster_driver — the vehicle's thrust interface (services/README.md).
+// uuv_thruster_driver — the vehicle's thrust interface (docs/services.md).
 //
 // Subscribes uuv/thrust_command (service::periodic_endpoint: the periodic class and deadline
 // rule), runs every command through vehicle::ThrusterInterface — the trust boundary

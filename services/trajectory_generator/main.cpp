@@ -3,7 +3,7 @@
 //   uuv_trajectory_generator [common options] [--replan-threshold M] [--reference-start M]
 //                            [--goal-delay S] [--dispatch listener|loop] [--report FILE]
 //
-// A thin shell over uuv::stack::TrajectoryGeneratorCore (protocol: services/README.md):
+// A thin shell over uuv::stack::TrajectoryGeneratorCore (protocol: docs/services.md):
 //  - DepthGoal (command_state: reliable + transient local, so a restarted generator gets the
 //    active goal): checked at once (a bad goal is REJECTED with the reason, the active plan
 //    continues); an acceptable one is planned at the next state, from the reference if

@@ -80,7 +80,7 @@ TEST(Reason, Names) {
 
 // GIVEN a fresh state guard WHEN the injector's values arrive THEN each is rejected
 // with the reason that names it, and nothing of them reaches the track.
-TEST(StateGuard, RejectsTheInjectedValuesOfTheIssue) {
+TEST(StateGuard, RejectsTheInjectedAttackValues) {
   StateGuard g = make_state_guard();
   const Nanos now = 10 * kS;
   ASSERT_TRUE(g.check(state(1, now, 2.0), kReal, now).ok);

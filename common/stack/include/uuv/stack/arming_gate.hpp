@@ -1,4 +1,4 @@
-// The mission planner's wait for armed thrusters before its first goal (services/README.md,
+// The mission planner's wait for armed thrusters before its first goal (docs/services.md,
 // "arming"), free of DDS and of the wall clock (the caller passes its monotonic time).
 #pragma once
 

@@ -1,4 +1,4 @@
-// Helpers the services share for their DDS input loops (see services/README.md).
+// Helpers the services share for their DDS input loops (see docs/services.md).
 #pragma once
 
 #include <chrono>
