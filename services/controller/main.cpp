@@ -80,6 +80,8 @@ class Controller : service::ServiceBase {
     plan_buf_.reserve(8);
     cmd_msg_ = dds::to_msg(stack::ThrustSample{}, me_);  // the key (vehicle id) is set once
     sp_msg_ = dds::to_msg(stack::SetpointSample{}, me_);
+    report_.count_offered(commands_);
+    report_.count_offered(observations_);
   }
 
   ~Controller() {
@@ -98,6 +100,7 @@ class Controller : service::ServiceBase {
     plans_.emplace(part_, plan_options, service::on_data(dispatch_, wake_, [this] { on_plans(); }));
     states_.emplace(part_, service::periodic_endpoint(ctx_, dds::Role::kReader),
                     service::on_data(dispatch_, wake_, [this] { on_states(); }));
+    report_.count_requested(*states_);
     // The handlers use plans_ / states_: both are built.
     plans_->listen();
     states_->listen();
@@ -278,8 +281,7 @@ class Controller : service::ServiceBase {
     no_state_.on_state(clock_.lockstep() ? s.stamp_ns : last_state_mono_ns_);
     stall_.progress(mono_ns());
     // Deadline misses as of the last state answered: the shutdown's misses do not count.
-    missed_offered_ = commands_.offered_deadline_missed() + observations_.offered_deadline_missed();
-    missed_requested_ = states_->requested_deadline_missed();
+    report_.freeze_deadlines();
   }
 
   /// No state for one deadline: neutral, unless the last state is older than the stale
@@ -327,7 +329,7 @@ class Controller : service::ServiceBase {
   }
 
   void write_report() {
-    service::Report rep(ctx_);
+    service::Report& rep = report_;
     rep["states"] = states_n_;
     rep["answered"] = answered_;
     rep["skipped"] = skipped_;
@@ -344,12 +346,6 @@ class Controller : service::ServiceBase {
     rep["plan_wait_max_ms"] = 1e3 * plan_wait_max_s_;
     rep["plan_wait_total_ms"] = 1e3 * plan_wait_total_s_;
     rep["stall_warnings"] = stall_.warnings();
-    rep["deadline_missed_offered"] = missed_offered_;
-    rep["deadline_missed_requested"] = missed_requested_;
-    rep["deadline_missed_total_at_exit"] = commands_.offered_deadline_missed() +
-                                           observations_.offered_deadline_missed() +
-                                           states_->requested_deadline_missed();
-    rep.deadline_misses(missed_offered_ + missed_requested_);
     state_in_.report(rep);
     rep.input("uuv/depth_plan");
     rep.rejected("uuv/depth_plan", "malformed",
@@ -399,8 +395,6 @@ class Controller : service::ServiceBase {
   std::uint64_t plan_waits_ = 0;
   double plan_wait_max_s_ = 0;
   double plan_wait_total_s_ = 0;
-  std::uint64_t missed_offered_ = 0;
-  std::uint64_t missed_requested_ = 0;
   std::uint64_t resent_ = 0;
   std::array<std::uint64_t, std::size(kModes)> modes_{};
   // Declared last: destroyed (listeners detached) before everything they use.

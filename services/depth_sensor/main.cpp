@@ -79,7 +79,9 @@ class DepthSensor {
         participant_(service::participant_options(ctx)),
         state_pub_(participant_, service::periodic_endpoint(ctx, dds::Role::kWriter)),
         forces_(participant_, ctx, cfg_),
-        report_(ctx) {}
+        report_(ctx) {
+    report_.count_offered(state_pub_);
+  }
 
   bool open_outputs() {
     if (o_.trace_file.empty()) return true;
@@ -164,7 +166,6 @@ class DepthSensor {
   void finish() {
     if (trace_ != nullptr) std::fclose(trace_);
     trace_ = nullptr;
-    const auto offered = state_pub_.offered_deadline_missed();
     report_.stop_clock();
     report_["states"] = states_;
     report_["readings"] = est_.readings();
@@ -175,8 +176,6 @@ class DepthSensor {
     report_["invalid_ticks"] = est_.invalid_ticks();
     report_["overruns"] = grid_.overruns();
     report_["rejected_states"] = est_.rejected_states();
-    report_["deadline_missed_offered"] = offered;
-    report_.deadline_misses(offered);
     report_["backend"] = src_ ? src_->name() : "";
     forces_.report(report_, est_);
     const vehicle::DepthFilter& f = est_.filter();
@@ -189,8 +188,8 @@ class DepthSensor {
         "{} statuses)",
         states_, est_.readings(), src_ ? src_->dropped() : 0, est_.out_of_range(), est_.dropouts(),
         est_.invalid_events(), est_.invalid_ticks(), est_.rejected_states(), grid_.overruns(),
-        offered, forces_.model_ticks(), f.model_entries(), f.model_exits(), forces_.commands(),
-        forces_.statuses());
+        state_pub_.offered_deadline_missed(), forces_.model_ticks(), f.model_entries(),
+        f.model_exits(), forces_.commands(), forces_.statuses());
   }
 
   Context& ctx_;

@@ -61,6 +61,9 @@ class Simulator {
         wait_(mono_ns() + stack::from_s(o.startup_timeout_s), vehicle::LockstepWait::kRepublishNs,
               vehicle::LockstepWait::kFastRepublishNs, vehicle::LockstepWait::kFastRepublishes) {
     apply_sensor(ctx, o, veh_);
+    report_.count_offered(state_pub_);
+    report_.count_offered(status_pub_);
+    report_.count_requested(cmd_sub_);
   }
 
   int run() {
@@ -226,9 +229,8 @@ class Simulator {
     cmd_in_.report(report_);
     report_["coasted_periods"] = coasted_;
     write_outputs(report_, *ctx_.log, ctx_.report_file, veh_, ctx_.rate_hz, latency_,
-                  {cmd_in_.received(), stall_.warnings(), overruns_,
-                   state_pub_.offered_deadline_missed(), cmd_sub_.requested_deadline_missed()},
-                  o_.plant.model, lockstep_ ? &steps_ : nullptr);
+                  {cmd_in_.received(), stall_.warnings(), overruns_}, o_.plant.model,
+                  lockstep_ ? &steps_ : nullptr);
   }
 
   service::Context& ctx_;

@@ -20,8 +20,9 @@ namespace uuv::sim {
 
 /// What the service counted besides the vehicle's own counters.
 struct RunCounts {
-  std::uint64_t commands = 0, stalls = 0, overruns = 0;
-  std::uint64_t deadline_offered = 0, deadline_requested = 0;
+  std::uint64_t commands = 0;
+  std::uint64_t stalls = 0;
+  std::uint64_t overruns = 0;
 };
 
 inline void write_outputs(service::Report& rep, spdlog::logger& log, const std::string& path,
@@ -37,9 +38,6 @@ inline void write_outputs(service::Report& rep, spdlog::logger& log, const std::
     rep["step_us"] = steps->step_json();
     rep["state_write_us"] = steps->write_json();
   }
-  rep["deadline_missed_offered"] = c.deadline_offered;
-  rep["deadline_missed_requested"] = c.deadline_requested;
-  rep.deadline_misses(c.deadline_offered + c.deadline_requested);
   rep["neutral_events"] = n.neutral_events;
   rep["neutral_steps"] = veh.neutral_steps();
   rep["saturated_steps"] = n.saturated_ticks;
@@ -51,13 +49,15 @@ inline void write_outputs(service::Report& rep, spdlog::logger& log, const std::
   const guard::Counters& rej =
       veh.thrust().intake().counters();  // reported by service::ThrustInput
   rep.write(path, log);
+  const nlohmann::json shared = rep.to_json();
   log.info(
       "summary: {} steps, latency p50 {:.0f} us p99 {:.0f} us max {:.0f} us ({} samples), "
       "neutral events {} ({} steps), stalls {}, overruns {}, rejected commands {}, deadline "
       "missed offered {} / requested {}",
       veh.k(), latency.percentile(0.50), latency.percentile(0.99), latency.max_us(),
       latency.count(), n.neutral_events, veh.neutral_steps(), c.stalls, c.overruns, rej.total(),
-      c.deadline_offered, c.deadline_requested);
+      shared["deadline_missed_offered"].get<std::uint64_t>(),
+      shared["deadline_missed_requested"].get<std::uint64_t>());
 }
 
 /// The start line: clock, plant, rate, vehicle, run length, arming.

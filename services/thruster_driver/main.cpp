@@ -90,6 +90,8 @@ int run_driver(service::Context& ctx, const Options& o) {
                                               service::periodic_endpoint(ctx, dds::Role::kReader));
   dds::Publisher<msg::ThrusterStatus> status_pub(
       part, service::status_endpoint(ctx));  // QoS class status
+  report.count_requested(cmd_sub);
+  report.count_offered(status_pub);
   const bool lockstep = ctx.clock == service::Clock::Lockstep;
   vehicle::ThrusterInterface thrust(contract_params(ctx, o, cfg), *backend, ctx.vehicle);
   const vehicle::ContractParams& cp = thrust.contract().params();
@@ -147,9 +149,6 @@ int run_driver(service::Context& ctx, const Options& o) {
   report["ticks"] = n.ticks;
   report["commands"] = n.commands;
   report["neutral_events"] = n.neutral_events;
-  report["deadline_missed_requested"] = requested;
-  report["deadline_missed_offered"] = offered;
-  report.deadline_misses(requested + offered);
   report["overruns"] = rate.overruns();
   report["armed"] = thrust.contract().armed();
   report["saturated_ticks"] = n.saturated_ticks;

@@ -84,6 +84,7 @@ class Generator : service::ServiceBase {
                    service::on_data(dispatch_, wake_, [this] { on_goals(); }));
     states_.emplace(part_, service::monitor_endpoint(ctx_),
                     service::on_data(dispatch_, wake_, [this] { on_states(); }));
+    report_.count_requested(*states_);
     // The handlers use goals_ / states_: both are built.
     goals_->listen();
     states_->listen();
@@ -170,7 +171,7 @@ class Generator : service::ServiceBase {
       last_ = s;
       on_state(s);
       // Deadline misses as of the last state (the shutdown's misses do not count).
-      n_.missed_requested = states_->requested_deadline_missed();
+      report_.freeze_deadlines();
     }
   }
 
@@ -225,7 +226,7 @@ class Generator : service::ServiceBase {
   }
 
   void write_report() {
-    service::Report rep(ctx_);
+    service::Report& rep = report_;
     rep["states"] = n_.states;
     rep["plans"] = n_.plans;
     rep["plan_samples"] = plan_seq_;
@@ -236,10 +237,6 @@ class Generator : service::ServiceBase {
     rep["reached"] = log_.reached;
     rep["aborted"] = log_.aborted;
     rep["late_goals"] = schedule_.late();
-    rep["deadline_missed_offered"] = 0;
-    rep["deadline_missed_requested"] = n_.missed_requested;
-    rep["deadline_missed_total_at_exit"] = states_->requested_deadline_missed();
-    rep.deadline_misses(n_.missed_requested);
     state_in_.report(rep);
     rep.write(ctx_.report_file, *ctx_.log);
   }
@@ -248,7 +245,6 @@ class Generator : service::ServiceBase {
     std::uint64_t states = 0;
     std::uint64_t plans = 0;
     std::uint64_t goals = 0;
-    std::uint64_t missed_requested = 0;
   };
   const Args& a_;
   dds::Publisher<msg::DepthPlan> plans_;

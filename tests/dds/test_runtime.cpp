@@ -107,7 +107,18 @@ TEST(Report, SharedFieldsServiceFieldsEscapingAndNull) {
   rep.input("uuv/depth_setpoint");
   rep.rejected("uuv/vehicle_state", "non_finite", 3);
   rep.rejected("uuv/vehicle_state", "stale", 0);
-  rep.deadline_misses(7);
+  struct Endpoint {
+    std::uint64_t offered = 0;
+    std::uint64_t requested = 0;
+    std::uint64_t offered_deadline_missed() const { return offered; }
+    std::uint64_t requested_deadline_missed() const { return requested; }
+  };
+  Endpoint writer_a{3, 0};
+  Endpoint writer_b{1, 0};
+  Endpoint reader{0, 3};
+  rep.count_offered(writer_a);
+  rep.count_offered(writer_b);
+  rep.count_requested(reader);
   const nlohmann::json j = nlohmann::json::parse(rep.to_json().dump());
   EXPECT_EQ(j["service"], "controller");
   EXPECT_EQ(j["clock"], "lockstep");
@@ -116,6 +127,17 @@ TEST(Report, SharedFieldsServiceFieldsEscapingAndNull) {
   EXPECT_GT(j["cpu_s"].get<double>(), 0.0);
   EXPECT_GT(j["rss_bytes"].get<long>(), 0);
   EXPECT_EQ(j["deadline_misses"], 7);
+  EXPECT_EQ(j["deadline_missed_offered"], 4);
+  EXPECT_EQ(j["deadline_missed_requested"], 3);
+  EXPECT_EQ(j["deadline_missed_total_at_exit"], 7);
+  // Frozen: later misses (the shutdown's) show only in the total at exit.
+  rep.freeze_deadlines();
+  writer_b.offered = 5;
+  reader.requested = 4;
+  const nlohmann::json k = rep.to_json();
+  EXPECT_EQ(k["deadline_misses"], 7);
+  EXPECT_EQ(k["deadline_missed_offered"], 4);
+  EXPECT_EQ(k["deadline_missed_total_at_exit"], 12);
   EXPECT_EQ(j["rejected_inputs"]["uuv/vehicle_state"]["non_finite"], 3);
   EXPECT_FALSE(j["rejected_inputs"]["uuv/vehicle_state"].contains("stale"));
   EXPECT_TRUE(j["rejected_inputs"]["uuv/depth_setpoint"].empty());

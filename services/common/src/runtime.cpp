@@ -143,6 +143,22 @@ void Report::rejected(const std::string& topic, const std::string& reason, std::
 
 void Report::stop_clock() { stopped_ns_ = mono_ns(); }
 
+namespace {
+
+std::uint64_t sum(const std::vector<std::function<std::uint64_t()>>& counters) {
+  std::uint64_t total = 0;
+  for (const auto& count : counters) total += count();
+  return total;
+}
+
+}  // namespace
+
+void Report::freeze_deadlines() {
+  frozen_offered_ = sum(offered_);
+  frozen_requested_ = sum(requested_);
+  frozen_ = true;
+}
+
 nlohmann::json Report::to_json() const {
   nlohmann::json j = nlohmann::json::object();
   const Nanos end = stopped_ns_ != 0 ? stopped_ns_ : mono_ns();
@@ -152,7 +168,14 @@ nlohmann::json Report::to_json() const {
   j["duration_s"] = 1e-9 * static_cast<double>(end - started_ns_);
   j["cpu_s"] = cpu_seconds();
   j["rss_bytes"] = resident_bytes();
-  j["deadline_misses"] = deadline_misses_;
+  const std::uint64_t offered_now = sum(offered_);
+  const std::uint64_t requested_now = sum(requested_);
+  const std::uint64_t offered = frozen_ ? frozen_offered_ : offered_now;
+  const std::uint64_t requested = frozen_ ? frozen_requested_ : requested_now;
+  j["deadline_misses"] = offered + requested;
+  j["deadline_missed_offered"] = offered;
+  j["deadline_missed_requested"] = requested;
+  j["deadline_missed_total_at_exit"] = offered_now + requested_now;
   j["rejected_inputs"] = rejected_;
   for (auto it = fields_.begin(); it != fields_.end(); ++it)
     if (!j.contains(it.key())) j[it.key()] = it.value();

@@ -14,6 +14,7 @@
 #include "uuv/dds/participant.hpp"
 #include "uuv/service/clock.hpp"
 #include "uuv/service/endpoints.hpp"
+#include "uuv/service/report.hpp"
 #include "uuv/service/service.hpp"
 
 namespace uuv::service {
@@ -22,7 +23,8 @@ dds::ParticipantOptions participant_options(const Context& ctx);  // runtime.hpp
 
 /// The members a listener-driven service class (controller, generator) starts with: its
 /// context, vehicle id (the key of its samples), stack clock, dispatch (--dispatch), DDS
-/// participant (created first, destroyed last) and the main loop's wake-up.
+/// participant (created first, destroyed last), the main loop's wake-up and its report (the
+/// duration runs from the service's start; endpoints' deadline counters are counted into it).
 class ServiceBase {
  protected:
   explicit ServiceBase(Context& ctx)
@@ -30,13 +32,15 @@ class ServiceBase {
         me_(ctx.vehicle_id),
         clock_(ctx.clock),
         dispatch_(dispatch(ctx)),
-        part_(participant_options(ctx)) {}
+        part_(participant_options(ctx)),
+        report_(ctx) {}
   Context& ctx_;
   const std::string& me_;
   StackClock clock_;
   const Dispatch dispatch_;
   dds::Participant part_;
   Wakeup wake_;
+  Report report_;
 };
 
 /// `extra`: the runtime's own options the service takes (default --report and --dispatch).

@@ -3,7 +3,10 @@
 //
 //   { "service": "controller", "clock": "lockstep", "rate_hz": 100,
 //     "duration_s": 12.3, "cpu_s": 0.8, "rss_bytes": 12345678,
-//     "deadline_misses": 0,                       // sum of the service's deadline counters
+//     "deadline_misses": 0,                       // offered + requested (below)
+//     "deadline_missed_offered": 0,               // the counted writers' misses
+//     "deadline_missed_requested": 0,             // the counted readers' misses
+//     "deadline_missed_total_at_exit": 0,         // both, read when the report is built
 //     "rejected_inputs": {"uuv/vehicle_state": {"non_finite": 3, "stale": 1}},
 //     ... service fields (states, commands, modes, legs, ...) }
 //
@@ -11,15 +14,20 @@
 //   rep["states"] = n;                     // service fields (nlohmann::json values)
 //   rep.input("uuv/vehicle_state");        // a guarded input: listed even with no rejection
 //   rep.rejected("uuv/vehicle_state", "stale", 4);
-//   rep.deadline_misses(k);
+//   rep.count_offered(writer);             // deadline counters, read at freeze or build
+//   rep.count_requested(reader);
+//   rep.freeze_deadlines();                // e.g. after each answered state: the shutdown's
+//                                          // misses then show only in ..._total_at_exit
 //   rep.write(path, *ctx.log);             // "" = no report; errors are logged, not thrown
 #pragma once
 
 #include <spdlog/logger.h>
 
 #include <cstdint>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "uuv/service/clock.hpp"
 
@@ -40,7 +48,20 @@ class Report {
   void input(const std::string& topic);
   /// Sets the count of rejections of `topic` for `reason` (0 keeps the topic listed only).
   void rejected(const std::string& topic, const std::string& reason, std::uint64_t n);
-  void deadline_misses(std::uint64_t n) { deadline_misses_ = n; }
+  /// Counts the offered deadline misses of `writer` (anything with offered_deadline_missed());
+  /// it must outlive the report's last to_json().
+  template <class Writer>
+  void count_offered(const Writer& writer) {
+    offered_.push_back([&writer] { return writer.offered_deadline_missed(); });
+  }
+  /// Counts the requested deadline misses of `reader` (requested_deadline_missed()).
+  template <class Reader>
+  void count_requested(const Reader& reader) {
+    requested_.push_back([&reader] { return reader.requested_deadline_missed(); });
+  }
+  /// Takes the counted endpoints' misses now for deadline_missed_offered / _requested and
+  /// deadline_misses; later misses (a shutdown's) show only in deadline_missed_total_at_exit.
+  void freeze_deadlines();
   /// Fixes the duration now (else it is taken when the report is built).
   void stop_clock();
 
@@ -56,7 +77,11 @@ class Report {
   Clock clock_;
   double rate_hz_;
   Nanos started_ns_, stopped_ns_ = 0;
-  std::uint64_t deadline_misses_ = 0;
+  std::vector<std::function<std::uint64_t()>> offered_;
+  std::vector<std::function<std::uint64_t()>> requested_;
+  bool frozen_ = false;
+  std::uint64_t frozen_offered_ = 0;
+  std::uint64_t frozen_requested_ = 0;
   nlohmann::json rejected_ = nlohmann::json::object();
   nlohmann::json fields_ = nlohmann::json::object();
 };
