@@ -95,7 +95,7 @@ class Controller : service::ServiceBase {
                    service::to_string(ctx_.clock), ctx_.rate_hz,
                    1e-6 * static_cast<double>(ctx_.deadline_ns()),
                    dispatch_ == service::Dispatch::Listener ? "DDS listener" : "main loop");
-    dds::EndpointOptions plan_options;
+    dds::EndpointOptions plan_options = service::vehicle_reader(ctx_);
     plan_options.on_event = [this](const dds::QosEvent& e) { on_plan_event(e); };
     plans_.emplace(part_, plan_options, service::on_data(dispatch_, wake_, [this] { on_plans(); }));
     states_.emplace(part_, service::periodic_endpoint(ctx_, dds::Role::kReader),
@@ -168,7 +168,6 @@ class Controller : service::ServiceBase {
     plan_buf_.clear();
     plans_->take_all(plan_buf_);
     for (const auto& m : plan_buf_) {
-      if (m.vehicle_id() != me_) continue;
       stack::PlanMessage p;
       std::string why = dds::plan_from_msg(m, p);
       guard::Reason reason =
@@ -208,7 +207,6 @@ class Controller : service::ServiceBase {
     states_->take_all(state_buf_, meta_);
     std::optional<stack::StateSample> newest;  // realtime: only the newest accepted state
     for (std::size_t i = 0; i < state_buf_.size(); ++i) {
-      if (state_buf_[i].vehicle_id() != me_) continue;
       ++states_n_;
       const stack::StateSample s = dds::from_msg(state_buf_[i]);
       // Rejected: dropped before the core, refreshes no watchdog. Repeat: the lockstep

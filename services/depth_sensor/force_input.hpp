@@ -52,7 +52,7 @@ class ForceInput {
     dds::EndpointOptions st;  // status class (reliable, transient local), only watched
     st.deadline = dds::kNoDeadline;
     st.history_depth = 64;
-    status_sub_.emplace(p, st);
+    status_sub_.emplace(p, service::vehicle_reader(ctx, st));
     cmd_buf_.reserve(256);
     status_buf_.reserve(64);
     meta_.reserve(256);
@@ -82,14 +82,14 @@ class ForceInput {
   /// Run time [s] of the wall clock at the start (the readings' time base).
   void set_start(std::int64_t wall_at_start_ns) { wall_at_start_ = wall_at_start_ns; }
 
-  /// Appends the accepted commands and the statuses of this vehicle since the last call.
+  /// Appends the accepted commands and the statuses since the last call (both readers take
+  /// only this vehicle's samples).
   void take() {
     if (!cmd_sub_) return;
     cmd_buf_.clear();
     meta_.clear();
     cmd_sub_->take_all(cmd_buf_, meta_);
     for (std::size_t i = 0; i < cmd_buf_.size(); ++i) {
-      if (cmd_buf_[i].vehicle_id() != ctx_.vehicle_id) continue;
       const stack::ThrustSample c = dds::from_msg(cmd_buf_[i]);
       if (cmd_in_.check(c, meta_[i], service::wall_ns(), *ctx_.log) != service::Input::kAccepted)
         continue;
@@ -99,7 +99,6 @@ class ForceInput {
     meta_.clear();
     status_sub_->take_all(status_buf_, meta_);
     for (std::size_t i = 0; i < status_buf_.size(); ++i) {
-      if (status_buf_[i].vehicle_id() != ctx_.vehicle_id) continue;
       events_.push_back({received(meta_[i]), true, dds::from_msg(status_buf_[i]), 0.0});
     }
     std::stable_sort(events_.begin() + static_cast<std::ptrdiff_t>(next_), events_.end(),

@@ -66,14 +66,14 @@ int run_planner(service::Context& ctx, const Args& a) {
   service::CommandInput cmd_guard = service::command_input(ctx);
 
   dds::Participant part(service::participant_options(ctx));
-  dds::Publisher<msg::DepthGoal> goal_out(part);     // command_state
-  dds::Subscriber<msg::GoalStatus> status_in(part);  // command_state
+  dds::Publisher<msg::DepthGoal> goal_out(part);                                   // command_state
+  dds::Subscriber<msg::GoalStatus> status_in(part, service::vehicle_reader(ctx));  // command_state
   dds::EndpointOptions
       thr_opts;  // status class (reliable, transient local); only watched: no deadline
   thr_opts.deadline = dds::kNoDeadline;
   thr_opts.history_depth =
       64;  // 6.4 s of 10 Hz statuses: a lagging planner still sees the FIRST armed one
-  dds::Subscriber<msg::ThrusterStatus> thr_in(part, thr_opts);
+  dds::Subscriber<msg::ThrusterStatus> thr_in(part, service::vehicle_reader(ctx, thr_opts));
   service::Wakeup wake;  // declared before the reader whose callback uses it
   // Woken by every state. Monitoring readers (no deadline: they drive no failsafe); in lockstep
   // KEEP_ALL, so a planner that lags back-pressures the loop instead of losing samples.
@@ -146,7 +146,7 @@ int run_planner(service::Context& ctx, const Args& a) {
     }
     wake.wait(std::chrono::nanoseconds(wait_step));
     if (!arming.armed()) {
-      service::take_for(thr_in, thr_buf, me, [&](const stack::ThrusterStatusSample& t) {
+      service::take_each(thr_in, thr_buf, [&](const stack::ThrusterStatusSample& t) {
         if (arming.on_status(t))
           ctx.log->info("thrusters armed (status t = {:.3f} s): sending the first goal",
                         stack::to_s(t.stamp_ns));
@@ -161,9 +161,9 @@ int run_planner(service::Context& ctx, const Args& a) {
         break;
       }
     }
-    service::take_guarded(sp_in, sp_buf, meta, sp_guard, me, clock.now(), *ctx.log,
+    service::take_guarded(sp_in, sp_buf, meta, sp_guard, clock.now(), *ctx.log,
                           [&](const stack::SetpointSample& s) { seq.on_setpoint(s); });
-    service::take_for(status_in, st_buf, me, [&](const stack::GoalStatusUpdate& u) {
+    service::take_each(status_in, st_buf, [&](const stack::GoalStatusUpdate& u) {
       if (u.goal_id == published && published != 0) {
         if (!answered || u.state != stack::GoalState::Active)
           ctx.log->info("goal {}: {}{}{}", u.goal_id, stack::to_string(u.state),
@@ -172,13 +172,12 @@ int run_planner(service::Context& ctx, const Args& a) {
       }
       seq.on_status(u);
     });
-    service::take_guarded(cmd_in, cmd_buf, meta, cmd_guard, me, clock.now(), *ctx.log,
+    service::take_guarded(cmd_in, cmd_buf, meta, cmd_guard, clock.now(), *ctx.log,
                           [&](const stack::ThrustSample& c) { cmds.push(c); });
     state_buf.clear();
     meta.clear();
     state_in.take_all(state_buf, meta);
     for (std::size_t i = 0; i < state_buf.size(); ++i) {
-      if (state_buf[i].vehicle_id() != me) continue;
       const stack::StateSample s = dds::from_msg(state_buf[i]);
       if (state_guard.check(s, meta[i], clock.now(), *ctx.log) != service::Input::kAccepted)
         continue;

@@ -148,7 +148,7 @@ class Simulator {
   void drain(Nanos guard_ns) {
     take();
     for (std::size_t i = 0; i < cmds_.size(); ++i) {
-      if (cmds_[i].vehicle_id() == ctx_.vehicle_id) offer(cmds_[i], meta_[i], guard_ns, mono_ns());
+      offer(cmds_[i], meta_[i], guard_ns, mono_ns());
     }
   }
 
@@ -169,8 +169,7 @@ class Simulator {
     take();
     for (std::size_t i = 0; i < cmds_.size() && !wait_.done(); ++i) {
       const auto& m = cmds_[i];
-      if (m.vehicle_id() == ctx_.vehicle_id && wait_.wants(m.state_step_k()) &&
-          offer(m, meta_[i], veh_.stamp(k_), veh_.stamp(k_)))
+      if (wait_.wants(m.state_step_k()) && offer(m, meta_[i], veh_.stamp(k_), veh_.stamp(k_)))
         wait_.answered();
     }
     if (!wait_.done()) return;

@@ -123,7 +123,6 @@ int run_driver(service::Context& ctx, const Options& o) {
     meta.clear();
     cmd_sub.take_all(commands, meta);
     for (std::size_t i = 0; i < commands.size(); ++i) {
-      if (commands[i].vehicle_id() != ctx.vehicle_id) continue;  // no allocation
       const Nanos stamp = commands[i].stamp_ns();
       const Nanos now = !lockstep ? service::wall_ns() : accepted_any ? clock.now() : stamp;
       if (cmd_in.offer(commands[i], meta[i], now, mono_ns(), *ctx.log).ok && lockstep) {

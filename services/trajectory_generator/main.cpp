@@ -80,7 +80,7 @@ class Generator : service::ServiceBase {
         "{} clock, {:g} Hz, replan threshold {:g} m, reference start {:g} m, max depth {:g} m",
         service::to_string(ctx_.clock), ctx_.rate_hz, a_.replan_threshold_m, a_.reference_start_m,
         ctx_.vehicle.max_depth_m);
-    goals_.emplace(part_, dds::EndpointOptions{},
+    goals_.emplace(part_, service::vehicle_reader(ctx_),
                    service::on_data(dispatch_, wake_, [this] { on_goals(); }));
     states_.emplace(part_, service::monitor_endpoint(ctx_),
                     service::on_data(dispatch_, wake_, [this] { on_states(); }));
@@ -125,7 +125,6 @@ class Generator : service::ServiceBase {
     goal_buf_.clear();
     goals_->take_all(goal_buf_);
     for (const auto& m : goal_buf_) {
-      if (m.vehicle_id() != me_) continue;
       ++n_.goals;
       const stack::Goal g = dds::from_msg(m);
       ctx_.log->debug("goal {} received: {:g} m {} (arrival {:g} s)", g.id, g.depth_m,
@@ -158,7 +157,6 @@ class Generator : service::ServiceBase {
     states_->take_all(state_buf_, meta_);
     for (std::size_t i = 0; i < state_buf_.size(); ++i) {
       const auto& m = state_buf_[i];
-      if (m.vehicle_id() != me_) continue;
       ++n_.states;
       const stack::StateSample s = dds::from_msg(m);
       // Rejected: dropped before the core (an active goal is never replanned from it).

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <map>
 #include <thread>
+#include <vector>
 
 #include "dds_test_util.hpp"
 #include "uuv/dds/convert.hpp"
@@ -198,6 +199,45 @@ TEST(DdsLoopback, TakeAllWithMetaNamesTheWriterOfEverySample) {
     EXPECT_GT(meta[i].writer_seq, last[meta[i].writer]);     // per-writer order
     last[meta[i].writer] = meta[i].writer_seq;
   }
+}
+
+// GIVEN a reader with the vehicle filter of "uuv-a" and one without WHEN states of two vehicles
+// are published THEN the filtered reader takes only uuv-a's (with their metadata) and counts
+// uuv-b's as other vehicles, while the unfiltered reader takes both.
+TEST(DdsLoopback, VehicleFilterTakesOnlyItsVehicleAndCountsTheOthers) {
+  Participant pub_p(options_for(87));
+  Participant sub_p(options_for(87));
+  Publisher<msg::VehicleState> writer(pub_p);
+  EndpointOptions mine;
+  mine.vehicle_id = "uuv-a";
+  Subscriber<msg::VehicleState> filtered(sub_p, mine);
+  Subscriber<msg::VehicleState> everyone(sub_p);
+  ASSERT_TRUE(writer.wait_for_matched(2, kMatchTimeout));
+  ASSERT_TRUE(filtered.wait_for_matched(1, kMatchTimeout));
+  ASSERT_TRUE(everyone.wait_for_matched(1, kMatchTimeout));
+  EXPECT_EQ(filtered.vehicle_filter(), "uuv-a");
+
+  std::vector<msg::VehicleState> mine_taken;
+  std::vector<SampleMeta> meta;
+  std::map<std::string, int> everyone_taken;
+  uint64_t seq = 0;
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while ((mine_taken.size() < 5 || everyone_taken["uuv-b"] < 5) &&
+         std::chrono::steady_clock::now() < end) {
+    ++seq;
+    ASSERT_TRUE(writer.write(to_msg(state(seq), "uuv-a")));
+    ASSERT_TRUE(writer.write(to_msg(state(seq + 1000), "uuv-b")));
+    std::this_thread::sleep_for(20ms);
+    filtered.take_all(mine_taken, meta);
+    for (const auto& m : everyone.take_all()) ++everyone_taken[vehicle_of(m)];
+  }
+  ASSERT_GE(mine_taken.size(), 5u);
+  EXPECT_EQ(meta.size(), mine_taken.size()) << "meta[i] belongs to out[i]";
+  for (const auto& m : mine_taken) EXPECT_EQ(vehicle_of(m), "uuv-a");
+  EXPECT_GE(filtered.other_vehicles(), 5u);
+  EXPECT_GE(everyone_taken["uuv-a"], 5);
+  EXPECT_GE(everyone_taken["uuv-b"], 5);
+  EXPECT_EQ(everyone.other_vehicles(), 0u);
 }
 
 }  // namespace

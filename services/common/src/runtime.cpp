@@ -101,6 +101,12 @@ dds::EndpointOptions periodic_endpoint(const Context& ctx, dds::Role role,
     o.deadline = dds::kNoDeadline;
     if (role == dds::Role::kWriter && writes_in_listener) o.history_depth = 4096;
   }
+  if (role == dds::Role::kReader) o.vehicle_id = ctx.vehicle_id;
+  return o;
+}
+
+dds::EndpointOptions vehicle_reader(const Context& ctx, dds::EndpointOptions o) {
+  o.vehicle_id = ctx.vehicle_id;
   return o;
 }
 
@@ -120,6 +126,7 @@ dds::EndpointOptions monitor_endpoint(const Context& ctx, int samples_per_step) 
     // sample a step brings (the generator writes up to lead + 1 setpoints per state).
     if (samples_per_step > 1) o.history_depth = 32 * samples_per_step;
   }
+  o.vehicle_id = ctx.vehicle_id;
   return o;
 }
 

@@ -34,6 +34,11 @@ dds::EndpointOptions periodic_endpoint(const Context& ctx, dds::Role role,
 /// scales its per-instance limit (a topic written several times per step, e.g. setpoints).
 dds::EndpointOptions monitor_endpoint(const Context& ctx, int samples_per_step = 1);
 
+/// The reader options of a service: `o` with the vehicle filter set to the service's own
+/// vehicle (dds::EndpointOptions::vehicle_id), so a sample of another vehicle never reaches
+/// the service. periodic_endpoint (readers) and monitor_endpoint set it themselves.
+dds::EndpointOptions vehicle_reader(const Context& ctx, dds::EndpointOptions o = {});
+
 /// Writer of uuv/thruster_status (QoS class status). Realtime: the profile's 250 ms deadline
 /// (a silent driver is noticed). Lockstep: none — wall time decides nothing there, and with
 /// it Fast DDS 2.9.1 restarts the writer's deadline timer on every status write, and the

@@ -184,29 +184,29 @@ inline CommandInput command_input(const Context& ctx) {
       lockstep_step(ctx), !ctx.lockstep());
 }
 
-/// Takes every sample of `sub`, keeps those of vehicle `me` that `in` accepts at `now_ns`
-/// and calls fn(stack sample) for each (rejections are counted and logged by `in`).
+/// Takes every sample of `sub` (a reader with the service's vehicle filter,
+/// service::vehicle_reader), keeps those `in` accepts at `now_ns` and calls fn(stack sample)
+/// for each (rejections are counted and logged by `in`).
 template <class Sub, class Msg, class In, class F>
 void take_guarded(Sub& sub, std::vector<Msg>& buf, std::vector<dds::SampleMeta>& meta, In& in,
-                  const std::string& me, Nanos now_ns, spdlog::logger& log, F&& fn) {
+                  Nanos now_ns, spdlog::logger& log, F&& fn) {
   buf.clear();
   meta.clear();
   sub.take_all(buf, meta);
   for (std::size_t i = 0; i < buf.size(); ++i) {
-    if (buf[i].vehicle_id() != me) continue;
     const auto x = dds::from_msg(buf[i]);
     if (in.check(x, meta[i], now_ns, log) == Input::kAccepted) fn(x);
   }
 }
 
-/// Takes every sample of `sub` and calls fn(stack sample) for those of vehicle `me`
-/// (command_state topics: goals and statuses are checked by the stack itself).
+/// Takes every sample of `sub` (a reader with the service's vehicle filter) and calls
+/// fn(stack sample) for each (command_state topics: goals and statuses are checked by the
+/// stack itself).
 template <class Sub, class Msg, class F>
-void take_for(Sub& sub, std::vector<Msg>& buf, const std::string& me, F&& fn) {
+void take_each(Sub& sub, std::vector<Msg>& buf, F&& fn) {
   buf.clear();
   sub.take_all(buf);
-  for (const auto& m : buf)
-    if (m.vehicle_id() == me) fn(dds::from_msg(m));
+  for (const auto& m : buf) fn(dds::from_msg(m));
 }
 
 }  // namespace uuv::service

@@ -8,8 +8,8 @@
 // stack clock).
 //
 //   service::ThrustInput in(ctx, thrust);                 // ctx: realtime or lockstep
-//   for (i ...) if (msgs[i].vehicle_id() == me) in.offer(msgs[i], meta[i], now, contract_now,
-//   *ctx.log); in.report(rep);
+//   for (i ...) in.offer(msgs[i], meta[i], now, contract_now, *ctx.log);  // the reader
+//   in.report(rep);                                      // takes this vehicle's samples only
 #pragma once
 
 #include <spdlog/logger.h>

@@ -31,6 +31,10 @@ struct EndpointOptions {
   /// lockstep monitor that must not lose samples while it lags behind the loop.
   std::optional<int32_t>
       history_depth;  ///< readers and writers: KEEP_LAST depth / KEEP_ALL per-instance limit
+  /// Readers: take only the samples of this vehicle (the topic's key); the others are
+  /// dropped inside take_all() and counted (Subscriber::other_vehicles()). Empty: every
+  /// vehicle (a recorder, a tool that lists vehicles). Writers ignore it.
+  std::string vehicle_id;
 };
 
 /// The data representation of every endpoint (DataRepresentationQosPolicy): XCDR1, what

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
@@ -58,6 +59,7 @@ class Subscriber {
                       DataCallback on_data = {})
       : core_(participant.core()),
         profile_(endpoint_profile<T>(options, Role::kReader)),
+        vehicle_id_(options.vehicle_id),
         sink_(std::make_unique<detail::EventSink>(std::string(Traits::kName), "reader",
                                                   std::move(options.on_event))),
         listener_(std::make_unique<detail::ReaderListener>(*sink_, std::move(on_data))) {
@@ -189,6 +191,9 @@ class Subscriber {
   uint64_t requested_deadline_missed() const { return counters().deadline_missed; }
   uint64_t requested_incompatible_qos() const { return counters().incompatible_qos; }
   int32_t matched() const { return counters().matched; }
+  /// Samples of other vehicles dropped by the vehicle filter (EndpointOptions::vehicle_id).
+  uint64_t other_vehicles() const { return other_vehicles_.load(std::memory_order_relaxed); }
+  const std::string& vehicle_filter() const { return vehicle_id_; }
   const std::string& profile() const { return profile_; }
   eprosima::fastdds::dds::DataReader* native() const { return reader_; }
 
@@ -201,6 +206,10 @@ class Subscriber {
     eprosima::fastdds::dds::SampleInfo info;
     while (reader_->take_next_sample(&sample, &info) == ReturnCode::RETCODE_OK) {
       if (info.valid_data) {
+        if (!vehicle_id_.empty() && sample.vehicle_id() != vehicle_id_) {
+          other_vehicles_.fetch_add(1, std::memory_order_relaxed);
+          continue;
+        }
         out.push_back(sample);
         if (meta != nullptr) fill(info, &meta->emplace_back());
         ++n;
@@ -226,6 +235,8 @@ class Subscriber {
 
   std::shared_ptr<detail::ParticipantCore> core_;
   std::string profile_;
+  std::string vehicle_id_;
+  std::atomic<uint64_t> other_vehicles_{0};
   std::unique_ptr<detail::EventSink> sink_;
   std::unique_ptr<detail::ReaderListener> listener_;
   eprosima::fastdds::dds::GuardCondition guard_;
