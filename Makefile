@@ -79,15 +79,42 @@ demo-secure: configure
 	UUV_SECURITY=$(abspath $(KEYSTORE)) $(BUILD)/bin/uuv_launch configs/launch/sim.yaml
 	@echo "recording: recordings/latest.mcap (secured run)"
 
-bench: deps
+# The Release build the benchmarks and `make results` run (no tests).
+.PHONY: bench-build
+bench-build: deps
 	cmake -S . -B $(BUILD)-bench -DCMAKE_BUILD_TYPE=Release -DUUV_BUILD_BENCH=ON -DUUV_BUILD_TESTS=OFF -DUUV_BUILD_DDS=ON $(CMAKE_FLAGS)
 	cmake --build $(BUILD)-bench -j$(JOBS)
+
+bench: bench-build
 	$(BUILD)-bench/bin/bench_core --benchmark_color=false
 	python3 bench/loop_bench.py --bin $(BUILD)-bench/bin --repo . --json $(BUILD)-bench/loop_bench.json
 	python3 bench/record_bench.py --bin $(BUILD)-bench/bin --repo . --json $(BUILD)-bench/record_bench.json
 	python3 bench/lockstep_bench.py --bin $(BUILD)-bench/bin --json $(BUILD)-bench/lockstep_bench.json
 	$(BUILD)-bench/bin/bench_ident --benchmark_color=false
 	python3 bench/secure_bench.py --bin $(BUILD)-bench/bin --repo . --json $(BUILD)-bench/secure_bench.json
+
+# The results page (tools/results/results.py): measures the sections of the default set, or
+# ONLY=paper,demo,... (`python3 tools/results/results.py --list`; soak, secure and faults are
+# slow and run only when named), on the Release build, and writes docs/results.json (the data,
+# committed), docs/results.md, docs/figures/*.png and the marker blocks of README.md and
+# docs/*.md. A subset keeps the other sections. NETNS=NAME runs every measurement in that
+# network namespace (ip netns exec: isolated from other DDS traffic on a shared machine);
+# GENERATOR_BEFORE=DIR/bin compares the generator's CPU with another build.
+.PHONY: results results-render
+ONLY ?=
+NETNS ?=
+GENERATOR_BEFORE ?=
+FAULT_TRIALS ?= 1
+RESULTS_ARGS ?=
+results: bench-build
+	python3 tools/results/results.py --run --bin $(BUILD)-bench/bin --raw $(BUILD)-bench/results \
+	  $(if $(ONLY),--only $(ONLY)) $(if $(NETNS),--netns $(NETNS)) \
+	  $(if $(GENERATOR_BEFORE),--generator-before $(GENERATOR_BEFORE)) \
+	  --fault-trials $(FAULT_TRIALS) --soak-seconds $(SOAK_SECONDS) $(RESULTS_ARGS)
+
+# Only the rendering: docs/results.md and the marker blocks, from docs/results.json.
+results-render:
+	python3 tools/results/results.py --render
 
 # docker-compose config for every profile, paths and runtime libraries, launch splits.
 deploy-check: build
