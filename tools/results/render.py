@@ -76,7 +76,7 @@ def fmt(v, spec=".1f", unit=""):
 
 def table(header, rows):
     out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    out += ["| " + " | ".join(str(c).replace("|", "\\|") for c in r) + " |" for r in rows]
     return "\n".join(out)
 
 
@@ -235,9 +235,15 @@ def headline_rows(sections):
     d = data("paper")
     if d:
         c = paper_rows(d)
-        worst = max((abs(r["rel_diff"]) for r in c), default=0.0)
-        rows.append(("paper", "Seed's tables reproduced (uuv_design paper)",
-                     f"{len(c)} figures, largest relative difference {100 * worst:.1f} %"))
+        tables = [abs(r["rel_diff"]) for r in c if r["section"].startswith("Table")]
+        sims = [abs(r["rel_diff"]) for r in c if not r["section"].startswith("Table")]
+        if tables:
+            rows.append(("paper", "Seed's Tables 6.6-6.7 (plan milestones), continuity: paper",
+                         f"{len(tables)} figures, largest relative difference {100 * max(tables):.1f} %"))
+        if sims:
+            rows.append(("paper", "Seed's Simulations 1-4 and Fig. 6.4 (times, forces, tracking errors)",
+                         f"{len(sims)} figures, relative difference median {100 * median(sims):.1f} %, "
+                         f"largest {100 * max(sims):.1f} %"))
     d = data("demo")
     if d:
         errs = [l["max_depth_err_mm"] for l in d["legs"] if l["max_depth_err_mm"] is not None]

@@ -29,6 +29,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import traceback
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
@@ -241,6 +242,18 @@ def measure_demo(ctx):
     figures.insert(0, figure_demo(ctx, mcap))
     return {"legs": legs, "total_energy_j": total, "wall_s": round(wall, 1), "speed": speed,
             "recording": os.path.basename(mcap), "figures": figures}
+
+
+def need_matplotlib():
+    """The figures need matplotlib: e.g. a pyenv python first on PATH falls back to Debian's."""
+    try:
+        import matplotlib  # noqa: F401
+    except ImportError:
+        debian = "/usr/bin/python3"
+        if os.path.exists(debian) and os.path.realpath(sys.executable) != os.path.realpath(debian):
+            os.execv(debian, [debian] + sys.argv)
+        sys.stderr.write("results: matplotlib is missing (apt-get install python3-matplotlib)\n")
+        sys.exit(1)
 
 
 def pyplot():
@@ -483,7 +496,10 @@ def run_sections(args):
         t0 = time.time()
         try:
             data = MEASURE[name](ctx)
-        except MeasurementError as e:
+        except Exception as e:  # noqa: BLE001 - one broken section must not lose the others
+            if not isinstance(e, MeasurementError):
+                traceback.print_exc()
+                e = f"{type(e).__name__}: {e} (the scripts' outputs are kept in {ctx.raw})"
             print(f"results: {name}: NOT MEASURED: {e}", flush=True)
             failed.append((name, str(e)))
             prev = doc["sections"].get(name, {})
@@ -512,7 +528,11 @@ def render_all(args):
         sys.stderr.write(f"results: {e}\n")
         return 1
     out_path = os.path.join(repo, args.out)
-    page, missing = render.page(doc)
+    try:
+        page, missing = render.page(doc)
+    except render.RenderError as e:
+        sys.stderr.write(f"results: {e}\n")
+        return 1
     with open(out_path, "w") as f:
         f.write(page)
     print(f"results: wrote {os.path.relpath(out_path, repo)}")
@@ -563,6 +583,7 @@ def main():
             print(f"{'*' if s['default'] else ' '} {name:14s} {s['title']}")
         return 0
     if args.run:
+        need_matplotlib()
         return run_sections(args)
     return render_all(args)
 
