@@ -95,6 +95,19 @@ def main():
             json.dump(doc, f)
         rc, _, se = render(tool, broken, out, [])
         check(rc != 0 and "kernel" in se and "paper" in se, "a stamp without a field is refused, naming it")
+    # the demo's per-leg table as uuv_launch prints it (each line prefixed with the service)
+    sys.path.insert(0, os.path.join(a.repo, "tools", "results"))
+    import results
+    out = ("[mission_planner     ] leg   target [m]  mode            planned [s]  actual [s]  max |depth err| [mm]"
+           "   thrust range [N]  energy [J]\n"
+           "[mission_planner     ] 1           4.00  time-optimal           5.95        5.94                   2.3"
+           "      -50.9 .. 66.9      1256.7\n"
+           "[mission_planner     ] 2           8.00  energy-saving          9.94           -                     -"
+           "                  -           -\n"
+           "[mission_planner     ] total energy 1256.7 J\n")
+    legs, total = results.parse_leg_table(out)
+    check(len(legs) == 2 and legs[0]["max_depth_err_mm"] == 2.3 and legs[0]["thrust_range_n"] == "-50.9 .. 66.9"
+          and legs[1]["actual_s"] is None and total == 1256.7, f"the launch's per-leg table parsed ({legs}, {total})")
     print(f"{len(failures)} failed" if failures else "all passed")
     return 1 if failures else 0
 

@@ -186,6 +186,8 @@ def figure_paper(ctx):
     return save_figure(ctx, fig, "paper_trajectories.png")
 
 
+# uuv_launch prefixes each line of a service's output with "[name   ] ".
+LAUNCH_PREFIX = re.compile(r"^\[[A-Za-z0-9_ -]+\] ")
 LEG_LINE = re.compile(r"^\s*(\d+)\s+([-\d.]+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+)\s+(\S+ \.\. \S+|-)\s+(\S+)\s*$")
 
 
@@ -195,6 +197,7 @@ def parse_leg_table(text):
     header = False
     total = None
     for line in text.splitlines():
+        line = LAUNCH_PREFIX.sub("", line)
         if "max |depth err| [mm]" in line:
             header = True
             legs = []
@@ -231,7 +234,8 @@ def measure_demo(ctx):
     if not new:
         raise MeasurementError("the launch left no new recording in recordings/")
     mcap = os.path.relpath(new[-1], ctx.repo)
-    speed = next((line.split(":", 1)[1].strip() for line in out.splitlines() if line.startswith("speed:")), None)
+    speed = next((line.split("speed:", 1)[1].strip() for line in out.splitlines()
+                  if LAUNCH_PREFIX.sub("", line).startswith("speed:")), None)
     plots = ctx.raw_file("demo_plots")
     ctx.run([ctx.exe("uuv_plot"), mcap, "-o", plots, "--dpi", "70"], 180)
     figures = []
