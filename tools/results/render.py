@@ -182,11 +182,27 @@ def t_core(d):
     return text
 
 
+def interval(v):
+    if isinstance(v, (list, tuple)) and len(v) == 2:
+        return f"{fmt(v[0], '.4g')} .. {fmt(v[1], '.4g')}"
+    return fmt(v, ".4g")
+
+
 def t_ident(d):
     rows = [[r["benchmark"], r["unit"], fmt(r.get("median"), ".2f"), fmt(r.get("p99"), ".2f"),
              fmt(r.get("median_cpu_ms"), ".1f")] for r in d["rows"]]
-    return table(["benchmark", "unit", "median", "p99", "uuv_ident CPU median [ms]"], rows) + \
+    text = table(["benchmark", "unit", "median", "p99", "uuv_ident CPU median [ms]"], rows) + \
         "\n\nEstimation on a 120 s / 100 Hz recording (target < 1 s)."
+    fit = d.get("fit")
+    if fit:
+        frows = [[k, fmt(fit["truth"].get(k), ".3g"), fmt(fit["identified"].get(k), ".4g"), interval(fit["ci"].get(k))]
+                 for k in ("a", "b", "N")]
+        text += ("\n\nThe same identification once more, with its figure (the recording's true model from "
+                 "configs/vehicles/seamor.yaml):\n\n"
+                 + table(["parameter", "true", "identified", "confidence interval"], frows)
+                 + f"\n\nFit RMSE {fmt(1e3 * fit['fit_rmse_m'] if fit.get('fit_rmse_m') is not None else None, '.2f')} mm"
+                 f" over {fmt(fit.get('samples'), '.0f')} samples.")
+    return text
 
 
 def t_faults(d):
@@ -322,7 +338,7 @@ def section_text(name, sec):
     except (KeyError, TypeError, ValueError, ZeroDivisionError) as e:
         raise RenderError(f"section {name!r}: data unusable for its table ({type(e).__name__}: {e})")
     parts = [stamp_text(name, sec), "", body]
-    for fig in d.get("figures", []):
+    for fig in d.get("figures", []) + (d.get("fit") or {}).get("figures", []):
         parts += ["", f"![{os.path.basename(fig)}](figures/{os.path.basename(fig)})"]
     return "\n".join(parts)
 

@@ -355,7 +355,47 @@ def measure_ident(ctx):
             r[b["aggregate_name"] + "_cpu_ms"] = b["uuv_ident_cpu_ms"]
     if not rows:
         raise MeasurementError(f"{path}: no median/p99 aggregates")
-    return {"rows": list(rows.values())}
+    return {"rows": list(rows.values()), "fit": identify_figure(ctx)}
+
+
+def vehicle_model(ctx, path):
+    """a, b, N of a vehicle file's model: section (flat keys: no YAML parser needed)."""
+    model = {}
+    in_model = False
+    with open(os.path.join(ctx.repo, path)) as f:
+        for line in f:
+            if re.match(r"^model:", line):
+                in_model = True
+                continue
+            if in_model:
+                m = re.match(r"^\s+(a|b|N):\s*([-\d.eE+]+)", line)
+                if m:
+                    model[m.group(1)] = float(m.group(2))
+                elif line.strip() and not line.startswith((" ", "\t", "#")):
+                    break
+    return model
+
+
+def identify_figure(ctx):
+    """The identification the benchmark times, once more with its figure: the Seamor's
+    120 s identify dive (bench_ident_writer) identified from the BlueROV2's file as the guess."""
+    rec = ctx.raw_file("ident_rec.mcap")
+    plots = ctx.raw_file("ident_plot")
+    truth = "configs/vehicles/seamor.yaml"
+    ctx.run([ctx.exe("bench_ident_writer"), rec, "--vehicle", truth, "--mission", "configs/missions/identify.yaml",
+             "--duration", "120"], 300)
+    out = ctx.run([ctx.exe("uuv_ident"), rec, "--vehicle-id", "auv1", "--vehicle", "configs/vehicles/bluerov2.yaml",
+                   "-o", ctx.raw_file("ident_out.yaml"), "--json", "--plot", plots], 300)
+    try:
+        doc = json.loads(out.strip().splitlines()[-1])
+    except (ValueError, IndexError) as e:
+        raise MeasurementError(f"uuv_ident --json: not one JSON object ({e})")
+    fit_csv = os.path.join(plots, "ident_fit.csv")
+    ctx.run(["python3", "tools/ident/uuv_ident_plot.py", fit_csv, "-o", "docs/figures/ident_fit.png", "--dpi", "60",
+             "--title", "Seamor identified from its 120 s identify dive (guess: bluerov2.yaml)"], 120)
+    return {"truth": vehicle_model(ctx, truth), "identified": {k: doc.get(k) for k in ("a", "b", "N")},
+            "ci": {k: doc.get(k + "_ci") for k in ("a", "b", "N")}, "fit_rmse_m": doc.get("fit_rmse_m"),
+            "samples": doc.get("samples"), "figures": ["docs/figures/ident_fit.png"]}
 
 
 def measure_lockstep(ctx):
