@@ -387,9 +387,9 @@ def identify_figure(ctx):
     out = ctx.run([ctx.exe("uuv_ident"), rec, "--vehicle-id", "auv1", "--vehicle", "configs/vehicles/bluerov2.yaml",
                    "-o", ctx.raw_file("ident_out.yaml"), "--json", "--plot", plots], 300)
     try:
-        doc = json.loads(out.strip().splitlines()[-1])
-    except (ValueError, IndexError) as e:
-        raise MeasurementError(f"uuv_ident --json: not one JSON object ({e})")
+        doc, _ = json.JSONDecoder().raw_decode(out[out.index("{"):])
+    except ValueError as e:
+        raise MeasurementError(f"uuv_ident --json: no JSON object in its output ({e})")
     fit_csv = os.path.join(plots, "ident_fit.csv")
     ctx.run(["python3", "tools/ident/uuv_ident_plot.py", fit_csv, "-o", "docs/figures/ident_fit.png", "--dpi", "60",
              "--title", "Seamor identified from its 120 s identify dive (guess: bluerov2.yaml)"], 120)
