@@ -391,7 +391,7 @@ def identify_figure(ctx):
     except ValueError as e:
         raise MeasurementError(f"uuv_ident --json: no JSON object in its output ({e})")
     fit_csv = os.path.join(plots, "ident_fit.csv")
-    ctx.run(["python3", "tools/ident/uuv_ident_plot.py", fit_csv, "-o", "docs/figures/ident_fit.png", "--dpi", "60",
+    ctx.run([sys.executable, "tools/ident/uuv_ident_plot.py", fit_csv, "-o", "docs/figures/ident_fit.png", "--dpi", "60",
              "--title", "Seamor identified from its 120 s identify dive (guess: bluerov2.yaml)"], 120)
     return {"truth": vehicle_model(ctx, truth), "identified": {k: doc.get(k) for k in ("a", "b", "N")},
             "ci": {k: doc.get(k + "_ci") for k in ("a", "b", "N")}, "fit_rmse_m": doc.get("fit_rmse_m"),
