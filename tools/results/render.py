@@ -137,9 +137,14 @@ def t_loop(d):
     return text + "\n\n" + table(header, srows) + f"\n\nLatency at the simulator (state written -> its command taken); {sched}."
 
 
+def loads(d):
+    """The lockstep runs quiet first, then loaded."""
+    return [(k, d["by_load"][k]) for k in ("quiet", "loaded") if k in d["by_load"]]
+
+
 def t_lockstep(d):
     rows = []
-    for load, r in d["by_load"].items():
+    for load, r in loads(d):
         rows.append(["quiet" if load == "quiet" else "both cores saturated", r["n"], fmt(r["speed_x"], ".1f", "×"),
                      fmt(r["floor_speed_x"], ".1f", "×"), fmt(r["ratio_to_floor"], ".2f"), fmt(r["mean_step_us"], ".0f"),
                      fmt(r["p50_us"], ".0f"), fmt(r["p99_us"], ".0f"), fmt(r["cpu_us_per_step_total"], ".0f"),
@@ -189,7 +194,7 @@ def interval(v):
 
 
 def t_ident(d):
-    rows = [[r["benchmark"], r["unit"], fmt(r.get("median"), ".2f"), fmt(r.get("p99"), ".2f"),
+    rows = [[r["benchmark"].split("/")[0], r["unit"], fmt(r.get("median"), ".2f"), fmt(r.get("p99"), ".2f"),
              fmt(r.get("median_cpu_ms"), ".1f")] for r in d["rows"]]
     text = table(["benchmark", "unit", "median", "p99", "uuv_ident CPU median [ms]"], rows) + \
         "\n\nEstimation on a 120 s / 100 Hz recording (target < 1 s)."
@@ -273,7 +278,7 @@ def headline_rows(sections):
                          f"{fmt(r['p99_ratio'], '.2f')}"))
     d = data("lockstep")
     if d:
-        for load, r in d["by_load"].items():
+        for load, r in loads(d):
             rows.append(("lockstep", f"Lockstep speed, {'quiet' if load == 'quiet' else 'both cores saturated'}",
                          f"{fmt(r['speed_x'], '.1f', '×')} (floor {fmt(r['floor_speed_x'], '.1f', '×')}: "
                          f"{fmt(r['ratio_to_floor'], '.2f')} of it)"))
@@ -294,7 +299,7 @@ def headline_rows(sections):
     d = data("ident")
     if d:
         est = next((r for r in d["rows"] if r["benchmark"].startswith("BM_IdentCli")), None) or d["rows"][0]
-        rows.append(("ident", f"Identification, 120 s recording ({est['benchmark']})",
+        rows.append(("ident", f"Identification of a 120 s recording, the whole uuv_ident command",
                      f"median {fmt(est.get('median'), '.0f')} {est['unit']}, p99 {fmt(est.get('p99'), '.0f')} {est['unit']}"))
     d = data("faults")
     if d:
@@ -310,10 +315,11 @@ def headline_rows(sections):
 
 
 def t_headline(sections, link):
-    rows = [[f"[{what}]({link}#{name})", result] for name, what, result in headline_rows(sections)]
+    rows = [[f"[{what}]({link}#{name})", result, fmt(sections[name]["stamp"]["loadavg_1min"], ".1f")]
+            for name, what, result in headline_rows(sections)]
     measured = {name for name, _, _ in headline_rows(sections)}
     missing = [n for n in SECTIONS if SECTIONS[n]["default"] and n not in measured]
-    text = table(["measurement", "result"], rows)
+    text = table(["measurement", "result", "load average at its start"], rows)
     if missing:
         text += f"\n\nNot measured yet: {', '.join(missing)}."
     return text
