@@ -344,8 +344,12 @@ def section_text(name, sec):
     except (KeyError, TypeError, ValueError, ZeroDivisionError) as e:
         raise RenderError(f"section {name!r}: data unusable for its table ({type(e).__name__}: {e})")
     parts = [stamp_text(name, sec), "", body]
-    for fig in d.get("figures", []) + (d.get("fit") or {}).get("figures", []):
+    figures = d.get("figures", []) + (d.get("fit") or {}).get("figures", [])
+    for fig in figures:
         parts += ["", f"![{os.path.basename(fig)}](figures/{os.path.basename(fig)})"]
+    if figures:
+        parts += ["", "Figures: " + ", ".join(f"`{f}`" for f in figures) + " (written by the commands above, or "
+                  "drawn by tools/results/results.py from their outputs)."]
     return "\n".join(parts)
 
 
