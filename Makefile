@@ -99,17 +99,20 @@ bench: bench-build
 # committed), docs/results.md, docs/figures/*.png and the marker blocks of README.md and
 # docs/*.md. A subset keeps the other sections. NETNS=NAME runs every measurement in that
 # network namespace (ip netns exec: isolated from other DDS traffic on a shared machine);
-# GENERATOR_BEFORE=DIR/bin compares the generator's CPU with another build.
+# GENERATOR_BEFORE=DIR/bin compares the generator's CPU with another build (described on the page
+# by GENERATOR_BEFORE_LABEL, e.g. its commit).
 .PHONY: results results-render
 ONLY ?=
 NETNS ?=
 GENERATOR_BEFORE ?=
+GENERATOR_BEFORE_LABEL ?=
 FAULT_TRIALS ?= 1
 RESULTS_ARGS ?=
 results: bench-build
 	python3 tools/results/results.py --run --bin $(BUILD)-bench/bin --raw $(BUILD)-bench/results \
 	  $(if $(ONLY),--only $(ONLY)) $(if $(NETNS),--netns $(NETNS)) \
 	  $(if $(GENERATOR_BEFORE),--generator-before $(GENERATOR_BEFORE)) \
+	  $(if $(GENERATOR_BEFORE_LABEL),--generator-before-label "$(GENERATOR_BEFORE_LABEL)") \
 	  --fault-trials $(FAULT_TRIALS) --soak-seconds $(SOAK_SECONDS) $(RESULTS_ARGS)
 
 # Only the rendering: docs/results.md and the marker blocks, from docs/results.json.

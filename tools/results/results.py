@@ -473,7 +473,7 @@ def measure_generator_cpu(ctx):
     doc = ctx.load_json(path)
     return {"builds": {k: v for k, v in doc.items() if isinstance(v, dict)},
             "generator_ratio_after_before": doc.get("generator_ratio_after_before"),
-            "runs": ctx.args.generator_runs, "before": ctx.args.generator_before}
+            "runs": ctx.args.generator_runs, "before": ctx.args.generator_before_label or ctx.args.generator_before}
 
 
 def measure_faults(ctx):
@@ -617,6 +617,7 @@ def main():
     ap.add_argument("--lockstep-runs", type=int, default=5)
     ap.add_argument("--generator-runs", type=int, default=3)
     ap.add_argument("--generator-before", help="bin directory of a build to compare the generator's CPU with")
+    ap.add_argument("--generator-before-label", help="what that build is (e.g. its commit), shown on the page")
     ap.add_argument("--fault-trials", type=int, default=1)
     ap.add_argument("--secure-launches", type=int, default=20)
     ap.add_argument("--secure-open-launches", type=int, default=5)
