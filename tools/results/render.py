@@ -288,8 +288,11 @@ def headline_rows(sections):
     d = data("generator-cpu")
     if d:
         after = d["builds"].get("after", {}).get("trajectory_generator")
-        rows.append(("generator-cpu", "Trajectory generator CPU at 100 Hz", fmt(None if after is None else 100 * after,
-                                                                                 ".2f", " % of a core")))
+        before = d["builds"].get("before", {}).get("trajectory_generator")
+        text = fmt(None if after is None else 100 * after, ".2f", " % of a core")
+        if before is not None and d.get("generator_ratio_after_before") is not None:
+            text += f" (before: {100 * before:.2f} %, ratio {d['generator_ratio_after_before']:.2f})"
+        rows.append(("generator-cpu", "Trajectory generator CPU at 100 Hz", text))
     d = data("core")
     if d:
         plan = next((r for r in d["rows"] if r["benchmark"] == "BM_Plan"), None)
