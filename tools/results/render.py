@@ -231,9 +231,11 @@ def t_soak(d):
     rows = [[f"{fmt(w['from_min'], '.0f')} min", w["n"], fmt(w["p50_us"], ".0f"), fmt(w["p99_us"], ".0f"),
              fmt(w["max_us"], ".0f")] for w in d["latency_windows"]]
     text = table(["window from", "commands", "p50 [us]", "p99 [us]", "max [us]"], rows)
-    gaps = ", ".join(f"{k} ms: {fmt(v, 'g')}" for k, v in d.get("command_gaps_ms", {}).items())
+    order = lambda k: float(k[1:]) if k.startswith(">") else float("inf")  # noqa: E731 - "max" last
+    gaps = ", ".join(f"{k} ms: {fmt(v, '.1f' if k == 'max' else 'g')}"
+                     for k, v in sorted(d.get("command_gaps_ms", {}).items(), key=lambda kv: order(kv[0])))
     legs = d.get("legs", {})
-    return text + (f"\n\n{d['duration_s'] / 60:.0f} min at 100 Hz. Command gaps at the recorder: {gaps}. "
+    return text + (f"\n\n{d['duration_s'] / 60:g} min at 100 Hz. Command gaps at the recorder: {gaps}. "
                    f"Legs done {legs.get('done')} of {legs.get('started')} started; worst leg max depth error "
                    f"{fmt(legs.get('max_depth_err_m_max'), '.3f')} m.")
 
