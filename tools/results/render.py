@@ -259,14 +259,24 @@ def headline_rows(sections):
     if d:
         c = paper_rows(d)
         tables = [abs(r["rel_diff"]) for r in c if r["section"].startswith("Table")]
-        sims = [abs(r["rel_diff"]) for r in c if not r["section"].startswith("Table")]
+        sim_rows = [r for r in c if not r["section"].startswith("Table")]
+        # A tracking error is not a figure to reproduce but one to beat: reported as the ratio
+        # of ours to the seed's, the plan's times and forces as the relative difference.
+        errors = [r for r in sim_rows if "err" in r["item"]]
+        sims = [abs(r["rel_diff"]) for r in sim_rows if "err" not in r["item"]]
         if tables:
             rows.append(("paper", "Seed's Tables 6.6-6.7 (plan milestones), continuity: paper",
                          f"{len(tables)} figures, largest relative difference {100 * max(tables):.1f} %"))
         if sims:
-            rows.append(("paper", "Seed's Simulations 1-4 and Fig. 6.4 (times, forces, tracking errors)",
+            rows.append(("paper", "Seed's Simulations 1-4 and Fig. 6.4: times, velocities, forces",
                          f"{len(sims)} figures, relative difference median {100 * median(sims):.1f} %, "
                          f"largest {100 * max(sims):.1f} %"))
+        if errors:
+            ratios = [1.0 + r["rel_diff"] for r in errors]
+            worst = max(errors, key=lambda r: r["rel_diff"])
+            rows.append(("paper", "Seed's Simulations 1-4 and Fig. 6.4: tracking errors, ours / the seed's",
+                         f"{len(errors)} errors, ratio median {median(ratios):.2f}, largest "
+                         f"{1.0 + worst['rel_diff']:.2f} ({worst['section']}, {worst['item']})"))
     d = data("demo")
     if d:
         errs = [l["max_depth_err_mm"] for l in d["legs"] if l["max_depth_err_mm"] is not None]
