@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "goal_request.hpp"
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/participant.hpp"
 #include "uuv/dds/publisher.hpp"
@@ -33,10 +34,7 @@ namespace {
 using SteadyClock = std::chrono::steady_clock;
 
 struct Args {
-  std::string depth;
-  std::string mode = "time-optimal";
-  double arrival_time_s = 0;
-  std::uint32_t goal_id = 0;
+  goal::Request request;
   double timeout_s = 10.0;
 };
 
@@ -56,38 +54,13 @@ running mission. A rejected goal leaves the active plan untouched.)";
 /// Statuses stamped this much before the goal answer an earlier goal with the same id.
 constexpr stack::Nanos kStaleStatusNs = 1'000'000'000;
 
-/// Parses a double with std::strtod (accepts "nan", "inf", "-inf"); false if not a number.
-bool parse_double(const std::string& text, double& out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return end != text.c_str() && *end == '\0';
-}
-
-stack::GoalKind parse_mode(const std::string& m) {
-  if (m == "energy-saving") return stack::GoalKind::EnergySaving;
-  if (m == "timed") return stack::GoalKind::TimedArrival;
-  return stack::GoalKind::TimeOptimal;
-}
-
-/// A time-based goal id (milliseconds of the wall clock, 32 bits, never 0 nor a small id
-/// that a mission with an explicit --goal-id-base is likely to use).
-std::uint32_t time_based_id() {
-  const auto ms = static_cast<std::uint64_t>(service::wall_ns() / 1'000'000);
-  const auto id = static_cast<std::uint32_t>(ms & 0xffffffffu);
-  return id < 1'000'000 ? id + 1'000'000 : id;
-}
-
 int run_goal(service::Context& ctx, const Args& a) {
   stack::Goal g;
-  if (!parse_double(a.depth, g.depth_m)) {
-    std::fprintf(stderr, "goal: --depth '%s' is not a number\n", a.depth.c_str());
+  std::string error;
+  if (!goal::make_goal(a.request, g, error)) {
+    std::fprintf(stderr, "goal: --%s\n", error.c_str());
     return 2;
   }
-  g.kind = parse_mode(a.mode);
-  g.arrival_time_s = a.arrival_time_s;
-  g.id = a.goal_id != 0 ? a.goal_id : time_based_id();
-  g.seq = 1;
 
   dds::Participant part(dds::ParticipantOptions{ctx.domain_id, ctx.profiles_file,
                                                 std::string(dds::kParticipantProfile), ctx.name});
@@ -102,18 +75,20 @@ int run_goal(service::Context& ctx, const Args& a) {
     dds::Subscriber<msg::VehicleState> states(part, o);
     const auto end = SteadyClock::now() + std::chrono::seconds(1);
     bool seen = false;
+    stack::Nanos latest = 0;
     while (!seen && SteadyClock::now() < end && !dds::shutdown_requested()) {
       if (!states.wait(std::chrono::milliseconds(50))) continue;
       for (const auto& m : states.take_all())
         if (m.vehicle_id() == me) {
-          g.stamp_ns = m.stamp_ns();
+          latest = m.stamp_ns();
           seen = true;
         }
     }
+    g.stamp_ns = goal::goal_stamp_ns(true, latest, service::wall_ns());
     ctx.log->debug("lockstep goal stamp {:.3f} s{}", stack::to_s(g.stamp_ns),
                    seen ? "" : " (no state seen)");
   } else {
-    g.stamp_ns = service::wall_ns();
+    g.stamp_ns = goal::goal_stamp_ns(false, 0, service::wall_ns());
   }
 
   goal_out.write(dds::to_msg(g, me));
@@ -171,14 +146,14 @@ int entry(int argc, char** argv) {
       argc, argv, "goal",
       [&](CLI::App& app) {
         app.description("uuv goal: send one depth goal, wait for the generator's answer");
-        app.add_option("--depth", a.depth,
+        app.add_option("--depth", a.request.depth,
                        "target depth [m], positive down (strtod: nan/inf accepted)")
             ->required();
-        app.add_option("--mode", a.mode, "time-optimal | energy-saving | timed")
+        app.add_option("--mode", a.request.mode, "time-optimal | energy-saving | timed")
             ->check(CLI::IsMember({"time-optimal", "energy-saving", "timed"}));
-        app.add_option("--arrival-time", a.arrival_time_s,
+        app.add_option("--arrival-time", a.request.arrival_time_s,
                        "timed: duration from the plan start to the arrival [s]");
-        app.add_option("--goal-id", a.goal_id, "goal id (default: time based)")
+        app.add_option("--goal-id", a.request.goal_id, "goal id (default: time based)")
             ->check(CLI::Range(1u, 0xffffffffu));
         app.add_option("--timeout", a.timeout_s, "wait at most this long for the answer [s]")
             ->check(CLI::PositiveNumber);
