@@ -9,7 +9,7 @@ APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools python3 python3-matplotlib \
   iproute2 procps faketime tcpdump docker-compose nlohmann-json3-dev cyclonedds-dev cyclonedds-tools \
-  clang clang-format
+  clang clang-format libboost-dev
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
@@ -33,6 +33,10 @@ deps:
 	@if [ ! -d tests/mcap/verify/node_modules/@mcap/core ]; then \
 	  (cd tests/mcap/verify && npm ci --no-audit --no-fund --loglevel=error) || \
 	  echo "warning: npm ci failed: the @mcap/core check will be skipped"; fi
+	@# uuv_bridge: Foxglove's client + CDR decoder (tests/bridge/node), uPlot for the console.
+	@for d in tests/bridge/node services/bridge/www; do \
+	  [ -f $$d/node_modules/.package-lock.json ] || (cd $$d && npm ci --no-audit --no-fund --loglevel=error) || \
+	  echo "warning: npm ci failed in $$d: the bridge tests are skipped / the console has no plot"; done
 
 configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS)

@@ -1,0 +1,16 @@
+# uuv_bridge tests (label bridge). The Node tests use Foxglove's own client and decoder
+# (tests/bridge/node, installed by `make deps`); without node or them they are skipped (77).
+# DDS domains 190-199; each test runs in its own network namespace when run as root.
+if(TARGET uuv_bridge_server)
+  uuv_add_test(test_bridge_protocol SOURCES test_protocol.cpp LIBS uuv_bridge_server LABELS bridge)
+endif()
+find_program(UUV_NODE node)
+if(TARGET uuv_bridge AND UUV_NODE)
+  add_test(NAME bridge_foxglove_client
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_isolated.sh bridge_fox
+            ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${UUV_NODE} bridge_test.mjs
+            --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 190
+            --work ${CMAKE_CURRENT_BINARY_DIR}/foxglove_client)
+  set_tests_properties(bridge_foxglove_client PROPERTIES LABELS "bridge;dds" TIMEOUT 400
+                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,496 @@
+// uuv_bridge against a running lockstep sim stack (uuv_launch: generator, controller, plant
+// simulator, recorder, bridge), checked with clients the bridge did not write:
+// Foxglove's own ws-protocol client (@foxglove/ws-protocol over the `ws` package) and
+// Foxglove's OMG IDL parser + CDR decoder (@foxglove/omgidl-parser, -serialization).
+//
+//   node bridge_test.mjs --bin BUILD/bin --repo REPO --domain N --work DIR [--only NAME]
+//
+// Every check prints "ok" or "FAIL"; the exit code is 1 when one failed, 0 otherwise. The
+// stack is started in its own process group and killed (TERM, then KILL) on every exit path.
+import { spawn, spawnSync } from "node:child_process";
+import { randomBytes } from "node:crypto";
+import fs from "node:fs";
+import net from "node:net";
+import path from "node:path";
+
+import { parseIDL } from "@foxglove/omgidl-parser";
+import { MessageReader } from "@foxglove/omgidl-serialization";
+import wsProtocol from "@foxglove/ws-protocol";
+import WebSocket from "ws";
+
+const { FoxgloveClient } = wsProtocol;
+
+// ---- arguments ------------------------------------------------------------------------
+const argv = process.argv.slice(2);
+const arg = (name, fallback) => {
+  const i = argv.indexOf(`--${name}`);
+  return i >= 0 ? argv[i + 1] : fallback;
+};
+const BIN = path.resolve(arg("bin"));
+const REPO = path.resolve(arg("repo"));
+const DOMAIN = Number(arg("domain", "190"));
+const WORK = path.resolve(arg("work", "/tmp/uuv_bridge_test"));
+const VEHICLE = "bridge-test";
+const READ_TOKEN = randomBytes(16).toString("hex");
+const CONTROL_TOKEN = randomBytes(16).toString("hex");
+
+let failures = 0;
+function check(ok, what, detail = "") {
+  console.log(`${ok ? "ok  " : "FAIL"} ${what}${!ok && detail ? `: ${detail}` : ""}`);
+  if (!ok) failures += 1;
+  return ok;
+}
+const show = (v) => JSON.stringify(v, (_k, x) => (typeof x === "bigint" ? x.toString() : x));
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+/// Resolves with the first value `probe()` returns that is not undefined, polling; rejects
+/// with `what` after `ms` (a generous bound: no timing is asserted, only that it happens).
+async function until(probe, what, ms = 60000) {
+  const end = Date.now() + ms;
+  for (;;) {
+    const v = await probe();
+    if (v !== undefined && v !== false) return v;
+    if (Date.now() > end) throw new Error(`timed out waiting for ${what}`);
+    await sleep(50);
+  }
+}
+
+// ---- the stack --------------------------------------------------------------------------
+fs.rmSync(WORK, { recursive: true, force: true });
+fs.mkdirSync(WORK, { recursive: true });
+const tokenFile = path.join(WORK, "tokens");
+fs.writeFileSync(tokenFile, `read: ${READ_TOKEN}\ncontrol: ${CONTROL_TOKEN}\n`, { mode: 0o600 });
+
+async function freePort() {
+  return new Promise((resolve) => {
+    const s = net.createServer();
+    s.listen(0, "127.0.0.1", () => {
+      const { port } = s.address();
+      s.close(() => resolve(port));
+    });
+  });
+}
+const PORT = await freePort();
+const recording = path.join(WORK, "run.mcap");
+const common = (name) => `[--domain, "\${domain_id}", --vehicle-id, "\${vehicle_id}", --vehicle, "\${vehicle}",
+           --profiles, "\${profiles}", --clock, "\${clock}", --rate, "\${control_rate_hz}"`;
+const launchYaml = `# written by tests/bridge/node/bridge_test.mjs
+domain_id: ${DOMAIN}
+vehicle_id: ${VEHICLE}
+vehicle: ${REPO}/configs/vehicles/seamor.yaml
+profiles: ${REPO}/configs/dds/profiles.xml
+clock: lockstep
+control_rate_hz: 100
+services:
+  - name: recorder
+    exec: uuv_bag
+    args: [record, -o, "${recording}", --domain, "\${domain_id}", --vehicle, "\${vehicle}",
+           --profiles, "\${profiles}", --clock, "\${clock}", --rate, "\${control_rate_hz}"]
+  - name: trajectory_generator
+    exec: uuv_trajectory_generator
+    args: ${common()}]
+  - name: controller
+    exec: uuv_controller
+    args: ${common()}]
+  - name: plant_simulator
+    exec: uuv_plant_simulator
+    args: ${common()}, --arm, --arm-delay, "0.5"]
+  - name: bridge
+    exec: uuv_bridge
+    args: ${common()}, --port, "${PORT}", --token-file, "${tokenFile}",
+           --allow-origin, "http://console.example", --report, "${WORK}/bridge_report.json"]
+`;
+const launchFile = path.join(WORK, "launch.yaml");
+fs.writeFileSync(launchFile, launchYaml);
+const stackLog = fs.openSync(path.join(WORK, "stack.log"), "w");
+const stack = spawn(path.join(BIN, "uuv_launch"), [launchFile], {
+  detached: true, // its own process group: killed as a whole below
+  stdio: ["ignore", stackLog, stackLog],
+});
+let stackExited = false;
+stack.on("exit", () => {
+  stackExited = true;
+});
+function killStack(signal) {
+  if (stackExited) return;
+  try {
+    process.kill(-stack.pid, signal);
+  } catch {
+    // already gone
+  }
+}
+async function stopStack() {
+  killStack("SIGTERM");
+  const end = Date.now() + 20000;
+  while (!stackExited && Date.now() < end) await sleep(100);
+  killStack("SIGKILL");
+}
+process.on("exit", () => killStack("SIGKILL"));
+for (const s of ["SIGINT", "SIGTERM"])
+  process.on(s, () => {
+    killStack("SIGKILL");
+    process.exit(1);
+  });
+
+// ---- clients -----------------------------------------------------------------------------
+const url = (token, extra = "") =>
+  `ws://127.0.0.1:${PORT}/${token === undefined ? "" : `?token=${encodeURIComponent(token)}`}${extra}`;
+
+/// A raw handshake: resolves {status} for a refused one, {ws, protocol} for an accepted one.
+function rawConnect(token, protocols, headers = {}) {
+  return new Promise((resolve) => {
+    const ws = new WebSocket(url(token), protocols, { headers });
+    ws.binaryType = "nodebuffer";
+    const early = [];
+    ws.on("message", (data, isBinary) => early.push({ data, isBinary }));
+    ws.on("unexpected-response", (_req, res) => {
+      resolve({ status: res.statusCode });
+      ws.terminate();
+    });
+    ws.on("open", () => resolve({ ws, protocol: ws.protocol, early }));
+    ws.on("error", (e) => resolve({ status: -1, error: String(e) }));
+  });
+}
+
+/// A FoxgloveClient (the library's own subprotocol) that records what it receives.
+function foxglove(token) {
+  const ws = new WebSocket(url(token), [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+  const client = new FoxgloveClient({ ws });
+  const got = { order: [], channels: [], messages: [], statuses: [], times: [], open: false, closed: null };
+  client.on("open", () => {
+    got.open = true;
+  });
+  client.on("serverInfo", (i) => {
+    got.order.push("serverInfo");
+    got.serverInfo = i;
+  });
+  client.on("advertise", (c) => {
+    got.order.push("advertise");
+    got.channels.push(...c);
+  });
+  client.on("message", (m) => got.messages.push(m));
+  client.on("status", (s) => got.statuses.push(s));
+  client.on("time", (t) => got.times.push(t.timestamp));
+  client.on("close", (e) => {
+    got.closed = e.code;
+  });
+  client.on("error", () => {});
+  return { client, ws, got };
+}
+
+function decoderFor(channel) {
+  const defs = parseIDL(channel.schema);
+  return new MessageReader(channel.schemaName, defs);
+}
+
+function exportCsv(topic) {
+  const out = path.join(WORK, `${topic.replace(/\//g, "_")}.csv`);
+  const r = spawnSync(path.join(BIN, "uuv_bag"), ["export", recording, "--topic", topic, "--csv", out], {
+    encoding: "utf8",
+  });
+  if (r.status !== 0) throw new Error(`uuv_bag export ${topic}: ${r.stderr}`);
+  const [head, ...rows] = fs.readFileSync(out, "utf8").trim().split("\n");
+  const cols = head.split(",");
+  return rows.map((line) => Object.fromEntries(line.split(",").map((v, i) => [cols[i], v])));
+}
+
+const statusText = (got) => got.statuses.map((s) => s.message);
+const hasStatus = (got, re) => got.statuses.find((s) => re.test(s.message));
+
+// ---- the checks -----------------------------------------------------------------------------
+async function main() {
+  await until(async () => {
+    const r = await rawConnect(READ_TOKEN, ["foxglove.sdk.v1"]);
+    if (r.ws) r.ws.close();
+    return r.ws ? true : undefined;
+  }, "the bridge to accept connections");
+
+  // Subprotocols: sdk.v1 preferred, websocket.v1 echoed, 400 without a known one.
+  {
+    const both = await rawConnect(READ_TOKEN, ["foxglove.websocket.v1", "foxglove.sdk.v1"]);
+    check(both.protocol === "foxglove.sdk.v1", "both offered: foxglove.sdk.v1 chosen", both.protocol);
+    await until(() => (both.early.length >= 2 ? true : undefined), "serverInfo + advertise");
+    const first = JSON.parse(both.early[0].data.toString());
+    const second = JSON.parse(both.early[1].data.toString());
+    check(first.op === "serverInfo" && !both.early[0].isBinary, "serverInfo is the first message", first.op);
+    check(second.op === "advertise", "advertise follows serverInfo", second.op);
+    check(first.capabilities.includes("time") && !first.capabilities.includes("clientPublish"),
+      "read-only client: capabilities time, no clientPublish", JSON.stringify(first.capabilities));
+    const again = await rawConnect(READ_TOKEN, ["foxglove.sdk.v1"]);
+    await until(() => (again.early.length >= 1 ? true : undefined), "second serverInfo");
+    const info2 = JSON.parse(again.early[0].data.toString());
+    check(typeof first.sessionId === "string" && first.sessionId.length > 0 && first.sessionId !== info2.sessionId,
+      "a fresh sessionId per connection");
+    both.ws.close();
+    again.ws.close();
+    const legacy = await rawConnect(READ_TOKEN, ["foxglove.websocket.v1"]);
+    check(legacy.protocol === "foxglove.websocket.v1", "foxglove.websocket.v1 echoed", legacy.protocol);
+    legacy.ws?.close();
+    const none = await rawConnect(READ_TOKEN, ["chat"]);
+    check(none.status === 400, "unknown subprotocol: HTTP 400", String(none.status));
+    const noProto = await rawConnect(READ_TOKEN, []);
+    check(noProto.status === 400, "no subprotocol: HTTP 400", String(noProto.status));
+  }
+
+  // Tokens and Origin.
+  {
+    const noToken = await rawConnect(undefined, ["foxglove.sdk.v1"]);
+    check(noToken.status === 401, "no token: HTTP 401", String(noToken.status));
+    const badToken = await rawConnect(`${READ_TOKEN}x`, ["foxglove.sdk.v1"]);
+    check(badToken.status === 401, "wrong token: HTTP 401", String(badToken.status));
+    const evil = await rawConnect(READ_TOKEN, ["foxglove.sdk.v1"], { Origin: "http://evil.example" });
+    check(evil.status === 403, "Origin not allowed: HTTP 403", String(evil.status));
+    const good = await rawConnect(READ_TOKEN, ["foxglove.sdk.v1"], { Origin: "http://console.example" });
+    check(good.ws !== undefined, "Origin on --allow-origin: accepted", String(good.status));
+    good.ws?.close();
+  }
+
+  // The main client: Foxglove's own.
+  const ctl = foxglove(CONTROL_TOKEN);
+  await until(() => (ctl.got.channels.length >= 7 ? true : undefined), "7 channels advertised");
+  check(ctl.got.order[0] === "serverInfo" && ctl.got.order[1] === "advertise", "FoxgloveClient: serverInfo then advertise",
+    ctl.got.order.join(","));
+  check(ctl.got.serverInfo.capabilities.includes("clientPublish"), "control client: clientPublish capability");
+  const byTopic = Object.fromEntries(ctl.got.channels.map((c) => [c.topic, c]));
+  const expected = {
+    "uuv/depth_goal": "DepthGoal",
+    "uuv/goal_status": "GoalStatus",
+    "uuv/depth_plan": "DepthPlan",
+    "uuv/depth_setpoint": "DepthSetpoint",
+    "uuv/vehicle_state": "VehicleState",
+    "uuv/thrust_command": "ThrustCommand",
+    "uuv/thruster_status": "ThrusterStatus",
+  };
+  const readers = {};
+  for (const [topic, type] of Object.entries(expected)) {
+    const c = byTopic[topic];
+    if (!check(c !== undefined, `channel ${topic} advertised`)) continue;
+    check(c.encoding === "cdr" && c.schemaEncoding === "omgidl" && c.schemaName === `uuv::msg::${type}`,
+      `${topic}: cdr, omgidl, uuv::msg::${type}`, JSON.stringify({ e: c.encoding, s: c.schemaEncoding, n: c.schemaName }));
+    const idl = fs.readFileSync(path.join(REPO, "idl", `${type}.idl`), "utf8");
+    check(!c.schema.includes("#include") && c.schema.includes("typedef string<32> VehicleId"),
+      `${topic}: schema has its includes resolved`);
+    const body = idl.slice(idl.indexOf("module uuv"));
+    check(c.schema.includes(body.trim().split("\n").slice(0, 6).join("\n")), `${topic}: schema holds ${type}.idl`);
+    try {
+      readers[c.id] = decoderFor(c);
+      check(true, `${topic}: schema parsed by @foxglove/omgidl-parser`);
+    } catch (e) {
+      check(false, `${topic}: schema parsed by @foxglove/omgidl-parser`, String(e));
+    }
+  }
+  const subs = {};
+  for (const c of ctl.got.channels) subs[ctl.client.subscribe(c.id)] = c;
+
+  // Live data decoded by Foxglove's decoder; message timestamps and `time` = stack time.
+  const decoded = (topic) =>
+    ctl.got.messages
+      .filter((m) => subs[m.subscriptionId]?.topic === topic)
+      .map((m) => ({ ts: m.timestamp, v: readers[subs[m.subscriptionId].id].readMessage(m.data) }));
+  await until(() => (decoded("uuv/vehicle_state").length >= 20 ? true : undefined), "20 vehicle states");
+  const states = decoded("uuv/vehicle_state");
+  const s0 = states[states.length - 1];
+  check(s0.v.vehicle_id === VEHICLE, "VehicleState.vehicle_id decoded", s0.v.vehicle_id);
+  check(states.every((s) => s.ts === BigInt(s.v.stamp_ns)), "messageData timestamp = the sample's stamp_ns");
+  check(states.every((s) => Number.isFinite(s.v.depth_m) && s.v.has_six_dof === false || s.v.has_six_dof === true),
+    "VehicleState fields decoded");
+  await until(() => (ctl.got.times.length >= 5 ? true : undefined), "time messages");
+  const lastTime = ctl.got.times[ctl.got.times.length - 1];
+  check(lastTime < 10n ** 15n, "time broadcasts the lockstep clock (sim time, not the wall clock)", String(lastTime));
+  check(states.some((s) => s.ts === lastTime) || ctl.got.times.some((t) => states.some((s) => s.ts === t)),
+    "time values are VehicleState stamps");
+
+  // clientPublish: a goal the planner accepts, one it rejects.
+  const goalCh = ctl.client.advertise({ topic: "uuv/depth_goal", encoding: "json", schemaName: "uuv_bridge/Goal" });
+  const abortCh = ctl.client.advertise({ topic: "uuv/abort", encoding: "json", schemaName: "uuv_bridge/Abort" });
+  const send = (ch, obj) => ctl.client.sendMessage(ch, new TextEncoder().encode(JSON.stringify(obj)));
+  await sleep(200);
+  send(goalCh, { vehicle_id: VEHICLE, depth_m: 3, mode: "time-optimal", goal_id: 7001 });
+  await until(() => hasStatus(ctl.got, /^goal 7001: (accepted|active|reached)/), "goal 7001 accepted", 60000);
+  check(true, "goal 7001 accepted: the planner's status reached the client");
+  await until(() => hasStatus(ctl.got, /^goal 7001: reached/), "goal 7001 reached", 120000);
+  check(true, "goal 7001 REACHED (status)");
+  send(goalCh, { vehicle_id: VEHICLE, depth_m: 40, mode: "timed", arrival_time_s: 0.5, goal_id: 7002 });
+  const rej = await until(() => hasStatus(ctl.got, /^goal 7002: (rejected|accepted|active)/), "goal 7002 answer", 60000);
+  check(/^goal 7002: rejected: ./.test(rej.message) && rej.level === 2,
+    "infeasible goal: the planner's rejection reaches the client as an error status", rej.message);
+  await until(() => decoded("uuv/goal_status").find((m) => m.v.goal_id === 7002), "GoalStatus 7002 on its channel");
+  const st = decoded("uuv/goal_status").find((m) => m.v.goal_id === 7002);
+  check(st.v.state === 1 /* REJECTED */ && st.v.reason.length > 0, "GoalStatus REJECTED decoded with its reason", show(st.v));
+
+  // Refused goals: nothing reaches DDS (no DepthGoal with these ids on uuv/depth_goal).
+  const refusedIds = [];
+  const expectRefusal = async (obj, what) => {
+    const before = ctl.got.statuses.length;
+    send(goalCh, obj);
+    const s = await until(() => ctl.got.statuses.slice(before).find((x) => x.level === 2), `refusal of ${what}`);
+    check(true, `${what}: refused (${s.message})`);
+    if (obj.goal_id) refusedIds.push(obj.goal_id);
+  };
+  await sleep(1100); // a new rate-limit second: the refusals below are refused for themselves
+  await expectRefusal({ depth_m: "nan", goal_id: 7101 }, "depth NaN");
+  await expectRefusal({ depth_m: "inf", goal_id: 7102 }, "depth inf");
+  await expectRefusal({ depth_m: 1e6, goal_id: 7103 }, "depth beyond the maximum");
+  await expectRefusal({ depth_m: -1, goal_id: 7104 }, "negative depth");
+  await sleep(1100);
+  await expectRefusal({ depth_m: 2, mode: "timed", arrival_time_s: -1, goal_id: 7105 }, "negative arrival time");
+  await expectRefusal({ depth_m: 2, mode: "warp", goal_id: 7106 }, "unknown mode");
+  await expectRefusal({ depth_m: 2, arrival: 3, goal_id: 7107 }, "unknown field");
+  await expectRefusal({ depth_m: 2, goal_id: 0 }, "goal id 0");
+
+  // 100 goals in a burst (ids 7200..7299): at most 5 per second pass.
+  await sleep(1100);
+  const before = ctl.got.statuses.length;
+  const burstStart = Date.now();
+  for (let i = 0; i < 100; i += 1) send(goalCh, { depth_m: 2, goal_id: 7200 + i });
+  await until(() => (ctl.got.statuses.slice(before).filter((s) => /rate limit|: sent/.test(s.message)).length >= 100 ? true : undefined),
+    "answers to 100 goals");
+  const burstSeconds = (Date.now() - burstStart) / 1000;
+  const sent = ctl.got.statuses.slice(before).filter((s) => /^goal 72\d\d: sent/.test(s.message)).length;
+  const limited = ctl.got.statuses.slice(before).filter((s) => /rate limit/.test(s.message)).length;
+  check(sent >= 1 && sent <= 5 * Math.ceil(burstSeconds + 1) && limited >= 100 - sent && limited > 0,
+    `100 goals/s: ${sent} sent, ${limited} refused by the rate limit`);
+  const sentIds = new Set(
+    ctl.got.statuses.slice(before).map((s) => /^goal (72\d\d): sent/.exec(s.message)?.[1]).filter(Boolean).map(Number));
+  for (let i = 0; i < 100; i += 1) if (!sentIds.has(7200 + i)) refusedIds.push(7200 + i);
+
+  // Read-only token: no clientPublish.
+  const ro = foxglove(READ_TOKEN);
+  await until(() => (ro.got.channels.length >= 7 ? true : undefined), "read-only client advertise");
+  const roCh = ro.client.advertise({ topic: "uuv/depth_goal", encoding: "json", schemaName: "x" });
+  ro.client.sendMessage(roCh, new TextEncoder().encode(JSON.stringify({ depth_m: 2, goal_id: 7301 })));
+  refusedIds.push(7301);
+  await until(() => (ro.got.statuses.length >= 2 ? true : undefined), "read-only refusals");
+  check(ro.got.statuses.some((s) => /control token/.test(s.message)), "read-only advertise refused", statusText(ro.got).join(" | "));
+  check(ro.got.statuses.some((s) => /not advertised/.test(s.message)), "read-only message data refused");
+
+  // Whitelist: no other topic, no other encoding.
+  {
+    const n = ctl.got.statuses.length;
+    ctl.client.advertise({ topic: "uuv/thrust_command", encoding: "json", schemaName: "x" });
+    ctl.client.advertise({ topic: "uuv/depth_goal", encoding: "cdr", schemaName: "x" });
+    await until(() => (ctl.got.statuses.length >= n + 2 ? true : undefined), "whitelist refusals");
+    check(ctl.got.statuses.slice(n).some((s) => /not publishable/.test(s.message)), "advertise of uuv/thrust_command refused");
+    check(ctl.got.statuses.slice(n).some((s) => /only json/.test(s.message)), "advertise with encoding cdr refused");
+  }
+
+  // Protocol errors: unknown op, unknown channel / subscription ids, duplicate subscription.
+  {
+    const raw = await rawConnect(READ_TOKEN, ["foxglove.sdk.v1"]);
+    const texts = [];
+    raw.ws.on("message", (d, isBinary) => {
+      if (!isBinary) texts.push(JSON.parse(d.toString()));
+    });
+    raw.ws.send(JSON.stringify({ op: "launchTheMissiles" }));
+    raw.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 1, channelId: 999 }] }));
+    raw.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 5, channelId: 1 }, { id: 5, channelId: 2 }] }));
+    raw.ws.send(JSON.stringify({ op: "unsubscribe", subscriptionIds: [77] }));
+    raw.ws.send("not json");
+    raw.ws.send(Buffer.from([0x09, 1, 2]));
+    const statuses = () => texts.filter((t) => t.op === "status").map((t) => t.message);
+    await until(() => (statuses().length >= 6 ? true : undefined), "6 protocol error statuses");
+    const all = statuses().join(" | ");
+    check(/unsupported op 'launchTheMissiles'/.test(all), "unknown op: status", all);
+    check(/unknown channel id 999/.test(all), "unknown channel id: status");
+    check(/subscription id 5 is already in use/.test(all), "duplicate subscription id: status");
+    check(/unknown subscription id 77/.test(all), "unknown subscription id: status");
+    check(/not a JSON object/.test(all), "not JSON: status");
+    check(/unsupported binary opcode 9/.test(all), "unknown binary opcode: status");
+    // Oversized message: closed with 1009.
+    const code = await new Promise((resolve) => {
+      raw.ws.on("close", (c) => resolve(c));
+      raw.ws.send(Buffer.alloc(70 * 1024, 0x20), { binary: false });
+    });
+    check(code === 1009, "message beyond 64 KiB: closed with 1009", String(code));
+  }
+
+  // HTTP head beyond 8 KiB: 431.
+  {
+    const status = await new Promise((resolve) => {
+      const sock = net.connect(PORT, "127.0.0.1", () => {
+        sock.write(`GET / HTTP/1.1\r\nHost: x\r\nX-Big: ${"a".repeat(9000)}\r\n\r\n`);
+      });
+      let buf = "";
+      sock.on("data", (d) => {
+        buf += d.toString();
+      });
+      sock.on("close", () => resolve(Number(/^HTTP\/1\.1 (\d+)/.exec(buf)?.[1] ?? -1)));
+      sock.on("error", () => resolve(-1));
+    });
+    check(status === 431, "HTTP head beyond 8 KiB: 431", String(status));
+  }
+
+  // 8 clients at most: ctl and ro are two; six more fit, the ninth gets 503.
+  {
+    const extra = [];
+    for (let i = 0; i < 6; i += 1) extra.push(await rawConnect(READ_TOKEN, ["foxglove.sdk.v1"]));
+    check(extra.every((e) => e.ws), "clients 3..8 accepted", extra.map((e) => e.status).join(","));
+    const ninth = await rawConnect(READ_TOKEN, ["foxglove.sdk.v1"]);
+    check(ninth.status === 503, "the ninth client: HTTP 503", String(ninth.status));
+    for (const e of extra) e.ws?.close();
+  }
+
+  // Abort (hold at the current depth): exempt from the rate limit, answered by the planner.
+  {
+    const n = ctl.got.statuses.length;
+    for (let i = 0; i < 6; i += 1) send(goalCh, { depth_m: 2, goal_id: 7400 + i });
+    send(abortCh, { vehicle_id: VEHICLE });
+    const a = await until(() => ctl.got.statuses.slice(n).find((s) => /^abort: hold goal (\d+) sent/.test(s.message)), "abort sent");
+    const holdId = Number(/hold goal (\d+)/.exec(a.message)[1]);
+    await until(() => hasStatus(ctl.got, new RegExp(`^goal ${holdId}: (accepted|active|reached)`)), "hold accepted");
+    let limitedNow = 0;
+    for (let i = 0; i < 6; i += 1) {
+      const sentNow = ctl.got.statuses.slice(n).some((s) => s.message.startsWith(`goal ${7400 + i}: sent`));
+      if (!sentNow) refusedIds.push(7400 + i);
+      if (!sentNow) limitedNow += 1;
+    }
+    check(limitedNow >= 1, "abort is exempt from the goal rate limit: sent and accepted after a rate-limited goal",
+      `${limitedNow} of 6 goals rate limited`);
+  }
+
+  // The stack's own values: the recording holds every VehicleState the bridge sent, equal.
+  await sleep(500);
+  ctl.client.close();
+  ro.client.close();
+  await stopStack();
+  const rec = exportCsv("uuv/vehicle_state");
+  const recBySeq = new Map(rec.filter((r) => r.vehicle_id === VEHICLE).map((r) => [r.seq, r]));
+  const live = decoded("uuv/vehicle_state");
+  let compared = 0;
+  let mismatch = "";
+  for (const s of live) {
+    const r = recBySeq.get(String(s.v.seq));
+    if (!r) continue;
+    compared += 1;
+    for (const f of ["stamp_ns", "depth_m", "velocity_mps", "accel_mps2", "step_k"]) {
+      const a = Number(s.v[f]);
+      const b = Number(r[f]);
+      if (!(a === b || Math.abs(a - b) <= 1e-12 * Math.max(1, Math.abs(b)))) mismatch ||= `seq ${s.v.seq} ${f}: ${a} != ${b}`;
+    }
+  }
+  check(compared >= Math.min(20, live.length) && compared >= live.length * 0.9,
+    `decoded VehicleStates found in the recording (${compared} of ${live.length})`);
+  check(mismatch === "", "decoded VehicleState values equal the recording's", mismatch);
+  const goals = exportCsv("uuv/depth_goal").map((r) => Number(r.goal_id));
+  const leaked = refusedIds.filter((id) => goals.includes(id));
+  check(leaked.length === 0, `no refused goal reached DDS (${refusedIds.length} refused)`, leaked.join(","));
+  check(goals.includes(7001) && goals.includes(7002), "the accepted and the infeasible goal did reach DDS");
+  const report = JSON.parse(fs.readFileSync(path.join(WORK, "bridge_report.json"), "utf8"));
+  check(report.goals_refused > 0 && report.clients_accepted >= 8, "bridge report: counters", JSON.stringify(report));
+}
+
+const watchdog = setTimeout(() => {
+  console.log("FAIL the whole test took more than 300 s");
+  killStack("SIGKILL");
+  process.exit(1);
+}, 300000);
+try {
+  await main();
+} catch (e) {
+  check(false, "test run", e.stack || String(e));
+  console.log(`stack log: ${path.join(WORK, "stack.log")}`);
+}
+clearTimeout(watchdog);
+await stopStack();
+console.log(failures === 0 ? "all checks passed" : `${failures} check(s) failed`);
+process.exit(failures === 0 ? 0 : 1);
