@@ -39,6 +39,7 @@ constexpr std::string_view kGoalTopic = "uuv/depth_goal";
 constexpr std::string_view kAbortTopic = "uuv/abort";
 /// A client has this long to send its HTTP request head.
 constexpr auto kHandshakeTimeout = std::chrono::seconds(10);
+constexpr int kSendBuffer = 64 * 1024;
 
 std::string trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t");
@@ -169,6 +170,11 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
 
   void accept(http::request<http::string_body> req, std::string subprotocol) {
     subprotocol_ = subprotocol;
+    // A small kernel send buffer: what a slow client cannot take piles up in this session's
+    // bounded queues (oldest data dropped, counted) instead of megabytes of socket buffer.
+    beast::error_code ignored;
+    beast::get_lowest_layer(ws_).socket().set_option(
+        net::socket_base::send_buffer_size(kSendBuffer), ignored);
     ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
     ws_.set_option(websocket::stream_base::decorator([subprotocol](websocket::response_type& res) {
       res.set(http::field::sec_websocket_protocol, subprotocol);

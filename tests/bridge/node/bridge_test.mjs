@@ -31,6 +31,7 @@ const REPO = path.resolve(arg("repo"));
 const DOMAIN = Number(arg("domain", "190"));
 const WORK = path.resolve(arg("work", "/tmp/uuv_bridge_test"));
 const VEHICLE = "bridge-test";
+const STALL_S = Number(arg("stall-seconds", "60"));
 const READ_TOKEN = randomBytes(16).toString("hex");
 const CONTROL_TOKEN = randomBytes(16).toString("hex");
 
@@ -192,6 +193,23 @@ function exportCsv(topic) {
   const [head, ...rows] = fs.readFileSync(out, "utf8").trim().split("\n");
   const cols = head.split(",");
   return rows.map((line) => Object.fromEntries(line.split(",").map((v, i) => [cols[i], v])));
+}
+
+/// The bridge of this test's stack (its --port is unique on this host / namespace).
+function findBridgePid() {
+  for (const pid of fs.readdirSync("/proc").filter((d) => /^\d+$/.test(d))) {
+    try {
+      const cmd = fs.readFileSync(`/proc/${pid}/cmdline`, "utf8").split("\0");
+      if (path.basename(cmd[0]) === "uuv_bridge" && cmd.includes(String(PORT))) return Number(pid);
+    } catch {
+      // gone meanwhile
+    }
+  }
+  throw new Error("uuv_bridge process not found");
+}
+function rssBytes(pid) {
+  const m = /VmRSS:\s+(\d+) kB/.exec(fs.readFileSync(`/proc/${pid}/status`, "utf8"));
+  return Number(m[1]) * 1024;
 }
 
 const statusText = (got) => got.statuses.map((s) => s.message);
@@ -448,6 +466,29 @@ async function main() {
       `${limitedNow} of 6 goals rate limited`);
   }
 
+  // A client that stops reading for STALL_S: the bridge drops its oldest data (counted), its
+  // memory stays bounded, another client keeps receiving, the loop keeps stepping.
+  {
+    const bridgePid = findBridgePid();
+    const rss0 = rssBytes(bridgePid);
+    const stalled = await rawConnect(READ_TOKEN, ["foxglove.sdk.v1"]);
+    await until(() => (stalled.early.length >= 2 ? true : undefined), "stalled client's advertise");
+    const chans = JSON.parse(stalled.early[1].data.toString()).channels;
+    stalled.ws.send(JSON.stringify({ op: "subscribe", subscriptions: chans.map((c, i) => ({ id: i + 1, channelId: c.id })) }));
+    await sleep(300);
+    stalled.ws._socket.pause(); // stops reading: the kernel buffers fill, then the bridge's queue
+    const seen0 = decoded("uuv/vehicle_state").length;
+    const stamp0 = decoded("uuv/vehicle_state").at(-1).v.stamp_ns;
+    await sleep(STALL_S * 1000);
+    const rss1 = rssBytes(bridgePid);
+    const seen1 = decoded("uuv/vehicle_state").length;
+    const stamp1 = decoded("uuv/vehicle_state").at(-1).v.stamp_ns;
+    check(seen1 - seen0 >= 10 * STALL_S, `another client kept receiving during the stall (${seen1 - seen0} states in ${STALL_S} s)`);
+    check(stamp1 > stamp0, "the lockstep loop kept stepping during the stall");
+    check(rss1 - rss0 < 64 * 1024 * 1024, `bridge RSS bounded: ${(rss0 / 1e6).toFixed(1)} -> ${(rss1 / 1e6).toFixed(1)} MB`);
+    stalled.ws.terminate();
+  }
+
   // The stack's own values: the recording holds every VehicleState the bridge sent, equal.
   await sleep(500);
   ctl.client.close();
@@ -477,13 +518,14 @@ async function main() {
   check(goals.includes(7001) && goals.includes(7002), "the accepted and the infeasible goal did reach DDS");
   const report = JSON.parse(fs.readFileSync(path.join(WORK, "bridge_report.json"), "utf8"));
   check(report.goals_refused > 0 && report.clients_accepted >= 8, "bridge report: counters", JSON.stringify(report));
+  check(report.data_dropped > 0, `the stalled client's data was dropped (${report.data_dropped} messages)`);
 }
 
 const watchdog = setTimeout(() => {
-  console.log("FAIL the whole test took more than 300 s");
+  console.log(`FAIL the whole test took more than ${300 + STALL_S} s`);
   killStack("SIGKILL");
   process.exit(1);
-}, 300000);
+}, (300 + STALL_S) * 1000);
 try {
   await main();
 } catch (e) {
