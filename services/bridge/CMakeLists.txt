@@ -23,12 +23,12 @@ set(_www ${CMAKE_CURRENT_SOURCE_DIR}/www)
 set(_uplot ${CMAKE_CURRENT_SOURCE_DIR}/www/node_modules/uplot/dist)
 add_custom_target(uuv_bridge_www
   COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/share/uuv/bridge/www/vendor
-  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_www}/index.html ${_www}/console.js
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different ${_www}/index.html ${_www}/cdr.js ${_www}/console.js
           ${_www}/console.css ${CMAKE_BINARY_DIR}/share/uuv/bridge/www
   COMMAND ${CMAKE_COMMAND} -DSRC=${_uplot} -DDST=${CMAKE_BINARY_DIR}/share/uuv/bridge/www/vendor
           -P ${CMAKE_CURRENT_SOURCE_DIR}/copy_vendor.cmake
   COMMENT "console -> share/uuv/bridge/www")
-install(FILES ${_www}/index.html ${_www}/console.js ${_www}/console.css DESTINATION share/uuv/bridge/www)
+install(FILES ${_www}/index.html ${_www}/cdr.js ${_www}/console.js ${_www}/console.css DESTINATION share/uuv/bridge/www)
 install(FILES ${_uplot}/uPlot.iife.min.js ${_uplot}/uPlot.min.css DESTINATION share/uuv/bridge/www/vendor
         OPTIONAL)
 install(TARGETS uuv_bridge RUNTIME DESTINATION bin)

@@ -136,6 +136,26 @@ class StateBook {
   std::map<std::string, stack::StateSample> states_;
 };
 
+/// The newest DepthPlan of every vehicle (any thread): the console's plan ahead.
+class PlanBook {
+ public:
+  void on_plan(const msg::DepthPlan& m) {
+    std::lock_guard<std::mutex> lock(mu_);
+    plans_[m.vehicle_id().to_string()] = m;
+  }
+  bool latest(const std::string& vehicle, msg::DepthPlan& out) const {
+    std::lock_guard<std::mutex> lock(mu_);
+    const auto it = plans_.find(vehicle);
+    if (it == plans_.end()) return false;
+    out = it->second;
+    return true;
+  }
+
+ private:
+  mutable std::mutex mu_;
+  std::map<std::string, msg::DepthPlan> plans_;
+};
+
 struct Wake {
   std::mutex mu;
   std::condition_variable cv;
@@ -166,6 +186,7 @@ class TapBase {
 struct TapEnv {
   bridge::Server* server = nullptr;
   StateBook* states = nullptr;
+  PlanBook* plans = nullptr;
   Nanos min_interval_ns = 0;  ///< periodic topics: per vehicle
   std::shared_ptr<spdlog::logger> log;
 };
@@ -200,6 +221,7 @@ class Tap final : public TapBase {
         env_.server->publish_time(static_cast<std::uint64_t>(std::max<Nanos>(m.stamp_ns(), 0)));
       }
       if constexpr (std::is_same_v<T, msg::GoalStatus>) status(m);
+      if constexpr (std::is_same_v<T, msg::DepthPlan>) env_.plans->on_plan(m);
       payload_.length = 0;
       payload_.pos = 0;
       if (!type_.serialize(const_cast<T*>(&m), &payload_)) {
@@ -315,6 +337,54 @@ std::string preview(const service::Context& ctx, const StateBook& states, const 
   return r.dump();
 }
 
+/// The console's plan ahead: the newest DepthPlan of a vehicle evaluated by core::DepthPlan
+/// (what the generator and the controller evaluate), in stack time [s].
+std::string plan_curve(const service::Context& ctx, const PlanBook& plans, const std::string& query,
+                       int& http_status) {
+  nlohmann::json r;
+  http_status = 200;
+  std::string vehicle = bridge::query_value(query, "vehicle_id");
+  if (vehicle.empty()) vehicle = ctx.vehicle_id;
+  msg::DepthPlan m;
+  stack::PlanMessage p;
+  if (!plans.latest(vehicle, m)) {
+    r["ok"] = false;
+    r["reason"] = "no plan of vehicle '" + vehicle + "' seen yet";
+    return r.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+  const std::string why = dds::plan_from_msg(m, p);
+  if (!why.empty() || p.plan_id == 0) {
+    r["ok"] = false;
+    r["reason"] = why.empty() ? std::string("no plan decided yet") : why;
+    return r.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  }
+  nlohmann::json pieces = nlohmann::json::array();
+  for (int i = 0; i < p.piece_count; ++i) {
+    const stack::PlanPiece& piece = p.pieces[static_cast<std::size_t>(i)];
+    const Nanos begin = piece.start_ns;
+    // A piece is the reference until the next one starts; the newest one to its end.
+    const Nanos end =
+        i + 1 < p.piece_count ? p.pieces[static_cast<std::size_t>(i) + 1].start_ns : piece.end_ns();
+    const int n = 200;
+    nlohmann::json curve = nlohmann::json::array();
+    for (int k = 0; k <= n; ++k) {
+      const Nanos t = begin + (end - begin) * k / n;
+      const core::Setpoint sp = piece.evaluate(t);
+      curve.push_back({stack::to_s(t), sp.depth_m, sp.velocity_mps, sp.thrust_n});
+    }
+    pieces.push_back({{"goal_id", piece.goal_id},
+                      {"start_s", stack::to_s(begin)},
+                      {"end_s", stack::to_s(piece.end_ns())},
+                      {"target_m", piece.plan.target()},
+                      {"curve", curve}});
+  }
+  r["ok"] = true;
+  r["vehicle_id"] = vehicle;
+  r["plan_id"] = p.plan_id;
+  r["pieces"] = pieces;  // curve: [stack time s, depth, velocity, designed thrust]
+  return r.dump();
+}
+
 int run_bridge(service::Context& ctx, const Args& a) {
   bridge::ServerOptions so;
   so.address = a.address;
@@ -365,6 +435,7 @@ int run_bridge(service::Context& ctx, const Args& a) {
   dds::Participant part(service::participant_options(ctx));
   dds::Publisher<msg::DepthGoal> goal_out(part);
   StateBook states;
+  PlanBook plans;
 
   bridge::Callbacks cb;
   const auto send = [&](stack::Goal g, const std::string& vehicle) {
@@ -416,6 +487,7 @@ int run_bridge(service::Context& ctx, const Args& a) {
   };
   cb.api = [&](const std::string& name, const std::string& query, int& status) {
     if (name == "preview") return preview(ctx, states, query, status);
+    if (name == "plan") return plan_curve(ctx, plans, query, status);
     status = 404;
     return std::string("{\"ok\":false,\"reason\":\"unknown api\"}");
   };
@@ -436,6 +508,7 @@ int run_bridge(service::Context& ctx, const Args& a) {
   TapEnv env;
   env.server = &server;
   env.states = &states;
+  env.plans = &plans;
   env.min_interval_ns = a.max_rate_hz > 0 ? static_cast<Nanos>(1e9 / a.max_rate_hz) : 0;
   env.log = ctx.log;
   std::vector<std::unique_ptr<TapBase>> taps;

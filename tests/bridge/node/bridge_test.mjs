@@ -16,9 +16,12 @@ import path from "node:path";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 import wsProtocol from "@foxglove/ws-protocol";
+import { createRequire } from "node:module";
 import WebSocket from "ws";
 
 const { FoxgloveClient } = wsProtocol;
+// The console's own decoder (services/bridge/www/cdr.js), checked against Foxglove's.
+const consoleCdr = createRequire(import.meta.url)("../../../services/bridge/www/cdr.js");
 
 // ---- arguments ------------------------------------------------------------------------
 const argv = process.argv.slice(2);
@@ -335,6 +338,41 @@ async function main() {
   await until(() => decoded("uuv/goal_status").find((m) => m.v.goal_id === 7002), "GoalStatus 7002 on its channel");
   const st = decoded("uuv/goal_status").find((m) => m.v.goal_id === 7002);
   check(st.v.state === 1 /* REJECTED */ && st.v.reason.length > 0, "GoalStatus REJECTED decoded with its reason", show(st.v));
+  {
+    const m = ctl.got.messages.find((x) => subs[x.subscriptionId]?.topic === "uuv/goal_status" &&
+      readers[subs[x.subscriptionId].id].readMessage(x.data).goal_id === 7002);
+    const c = subs[m.subscriptionId];
+    const v = consoleCdr.makeDecoder(consoleCdr.parseIdl(c.schema), c.schemaName)(m.data);
+    check(v.state === "REJECTED" && v.mode === "TIMED_ARRIVAL", "console decoder: enums by name", show(v));
+  }
+
+  // The console's decoder gives the same values as Foxglove's on every channel.
+  {
+    const mine = {};
+    for (const c of ctl.got.channels) mine[c.id] = consoleCdr.makeDecoder(consoleCdr.parseIdl(c.schema), c.schemaName);
+    let compared = 0;
+    let diff = "";
+    const same = (a, b, where) => {
+      if (typeof a === "bigint") return Number(a) === b || (diff ||= `${where}: ${a} != ${b}`, false);
+      if (typeof a === "number" && typeof b === "string") return true; // an enum: index vs name
+      if (a !== null && typeof a === "object") {
+        const keys = Object.keys(a);
+        if (keys.length !== Object.keys(b ?? {}).length) return (diff ||= `${where}: fields differ`, false);
+        return keys.every((k) => same(a[k], b[k], `${where}.${k}`));
+      }
+      return Object.is(a, b) || (diff ||= `${where}: ${a} != ${b}`, false);
+    };
+    const topics = new Set();
+    for (const m of ctl.got.messages.slice(0, 3000)) {
+      const ch = subs[m.subscriptionId];
+      const a = readers[ch.id].readMessage(m.data);
+      const b = mine[ch.id](m.data);
+      same(a, b, ch.topic);
+      compared += 1;
+      topics.add(ch.topic);
+    }
+    check(topics.size === 7 && diff === "", `console decoder = Foxglove decoder (${compared} messages, ${[...topics].join(" ")})`, diff);
+  }
 
   // Refused goals: nothing reaches DDS (no DepthGoal with these ids on uuv/depth_goal).
   const refusedIds = [];
