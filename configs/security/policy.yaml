@@ -68,6 +68,12 @@ services:
     publish: []
     subscribe: [uuv/thrust_command, uuv/vehicle_state, uuv/depth_plan, uuv/depth_setpoint,
                 uuv/depth_goal, uuv/goal_status, uuv/thruster_status]
+  # The operator view (uuv_bridge) reads everything and may send goals only (a control
+  # client's goals and aborts, validated by the bridge).
+  bridge:
+    publish: [uuv/depth_goal]
+    subscribe: [uuv/thrust_command, uuv/vehicle_state, uuv/depth_plan, uuv/depth_setpoint,
+                uuv/depth_goal, uuv/goal_status, uuv/thruster_status]
   # uuv_goal (an operator's goal from the command line).
   goal:
     publish: [uuv/depth_goal]

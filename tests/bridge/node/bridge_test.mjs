@@ -331,6 +331,46 @@ async function main() {
   check(true, "goal 7001 accepted: the planner's status reached the client");
   await until(() => hasStatus(ctl.got, /^goal 7001: reached/), "goal 7001 reached", 120000);
   check(true, "goal 7001 REACHED (status)");
+  // The console's HTTP side: files, the plan ahead, the preview (the generator's planner).
+  {
+    const get = async (p) => {
+      const r = await fetch(`http://127.0.0.1:${PORT}${p}`);
+      return { status: r.status, text: await r.text() };
+    };
+    const index = await get("/");
+    check(index.status === 200 && index.text.includes("uuv console"), "GET / serves the console", String(index.status));
+    const uplot = await get("/vendor/uPlot.iife.min.js");
+    check(uplot.status === 200 && uplot.text.length > 1000, "the console's uPlot is served (no CDN)", String(uplot.status));
+    check((await get("/../CMakeLists.txt")).status === 404 && (await get("/%2e%2e/etc/passwd")).status === 404,
+      "no file outside the console's directory");
+    check((await get("/api/plan")).status === 401, "api without a token: 401");
+    const t = `token=${READ_TOKEN}&vehicle_id=${VEHICLE}`;
+    const planned = JSON.parse((await get(`/api/plan?${t}`)).text);
+    check(planned.ok && planned.pieces.at(-1).goal_id === 7001 && Math.abs(planned.pieces.at(-1).curve.at(-1)[1] - 3) < 1e-9,
+      "api/plan: the newest plan (goal 7001) ends at 3 m", show(planned).slice(0, 200));
+    const pv = JSON.parse((await get(`/api/preview?${t}&depth_m=20&mode=time-optimal`)).text);
+    check(pv.ok && pv.arrival_s > 0 && pv.peak_thrust_n > 0 && pv.energy_j > 0 && pv.curve.length > 10,
+      "api/preview: curve, arrival, peak thrust, energy", show(pv).slice(0, 200));
+    const design = path.join(BIN, "uuv_design");
+    if (fs.existsSync(design)) {
+      const r = spawnSync(design, ["plan", "--vehicle", `${REPO}/configs/vehicles/seamor.yaml`, "--mode", "time-optimal",
+        "--depth", "20", "--json", "--from-depth", String(pv.from.depth_m), "--from-velocity", String(pv.from.velocity_mps)], { encoding: "utf8" });
+      let teS = NaN;
+      try {
+        teS = JSON.parse(r.stdout).te;
+      } catch {
+        // reported below with the output
+      }
+      check(Math.abs(teS - pv.arrival_s) < 1e-6, `preview arrival = uuv_design plan's (${pv.arrival_s} s vs ${teS} s)`, r.stdout.slice(0, 300));
+    } else {
+      console.log(`note: ${design} not built: the uuv_design comparison is skipped`);
+    }
+    const bad = JSON.parse((await get(`/api/preview?${t}&depth_m=40&mode=timed&arrival_time_s=0.5`)).text);
+    check(bad.ok === false && bad.reason.length > 0, `api/preview: an infeasible goal's reason (${bad.reason})`);
+    const nan = JSON.parse((await get(`/api/preview?${t}&depth_m=nan`)).text);
+    check(nan.ok === false && /finite/.test(nan.reason), "api/preview: NaN refused with the generator's reason");
+  }
+
   send(goalCh, { vehicle_id: VEHICLE, depth_m: 40, mode: "timed", arrival_time_s: 0.5, goal_id: 7002 });
   const rej = await until(() => hasStatus(ctl.got, /^goal 7002: (rejected|accepted|active)/), "goal 7002 answer", 60000);
   check(/^goal 7002: rejected: ./.test(rej.message) && rej.level === 2,
