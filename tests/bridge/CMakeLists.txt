@@ -13,4 +13,13 @@ if(TARGET uuv_bridge AND UUV_NODE)
             --work ${CMAKE_CURRENT_BINARY_DIR}/foxglove_client)
   set_tests_properties(bridge_foxglove_client PROPERTIES LABELS "bridge;dds" TIMEOUT 400
                        SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  # The console in Debian's chromium (headless, playwright-core); skipped without chromium.
+  # Its screenshot: <build>/tests/bridge/console/console.png.
+  add_test(NAME bridge_console_browser
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_isolated.sh bridge_con
+            ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${UUV_NODE} console_test.mjs
+            --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 191
+            --work ${CMAKE_CURRENT_BINARY_DIR}/console)
+  set_tests_properties(bridge_console_browser PROPERTIES LABELS "bridge;dds" TIMEOUT 400
+                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()

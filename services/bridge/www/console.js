@@ -60,8 +60,10 @@ function makePlot(id, label, unit) {
       title: label, width: $("plots").clientWidth - 10, height: 220,
       scales: { x: { time: false } },
       axes: [{ label: "stack time [s]" }, { label: unit }],
-      series: [{}, { label: "live", stroke: "#1f77b4", width: 2 }, { label: "plan", stroke: "#ff7f0e", dash: [6, 4] },
-        { label: "preview", stroke: "#2ca02c", dash: [2, 3] }],
+      // spanGaps: the three series share one x axis, each is null where the others have points.
+      series: [{}, { label: "live", stroke: "#1f77b4", width: 2, spanGaps: true },
+        { label: "plan", stroke: "#ff7f0e", width: 2, dash: [6, 4], spanGaps: true },
+        { label: "preview", stroke: "#2ca02c", dash: [2, 3], spanGaps: true }],
     },
     [[], [], [], []],
     $(id),
@@ -107,13 +109,14 @@ function trim(t, ...arrays) {
 }
 
 // ---- messages --------------------------------------------------------------------------------
-let planFetch = 0;
-function fetchPlan() {
-  clearTimeout(planFetch);
-  planFetch = setTimeout(async () => {
-    const r = await fetch(`api/plan?token=${encodeURIComponent(token)}&vehicle_id=${encodeURIComponent(selectedVehicle())}`);
-    plan = await r.json();
-  }, 100);
+// In lockstep the generator republishes its plan every step (a watermark): the curve is
+// fetched again only for a new decision (plan_id).
+let planFetched = -1;
+async function fetchPlan(planId) {
+  if (planId === planFetched) return;
+  planFetched = planId;
+  const r = await fetch(`api/plan?token=${encodeURIComponent(token)}&vehicle_id=${encodeURIComponent(selectedVehicle())}`);
+  plan = await r.json();
 }
 
 function banner(id, cls, text) {
@@ -168,7 +171,7 @@ function onSample(topic, m) {
     for (const g of [...goals.values()].slice(-12).reverse())
       body.insertRow().append(...[g.goal_id, `${g.target_depth_m.toFixed(1)} m`, g.mode, g.state, g.reason].map((x) => cell(String(x))));
   } else if (topic === "uuv/depth_plan") {
-    fetchPlan();
+    fetchPlan(m.plan_id);
   }
 }
 
@@ -273,7 +276,8 @@ $("b-abort").onclick = () => send(abortChannel, { vehicle_id: selectedVehicle() 
 $("vehicle").onchange = () => {
   for (const a of Object.values(series)) a.length = 0;
   goals.clear();
-  fetchPlan();
+  plan = null;
+  planFetched = -1;
 };
 
 plots.depth = makePlot("plot-depth", "depth", "m (down)");

@@ -1,140 +1,32 @@
-// uuv_bridge against a running lockstep sim stack (uuv_launch: generator, controller, plant
-// simulator, recorder, bridge), checked with clients the bridge did not write:
+// uuv_bridge against a running lockstep sim stack (harness.mjs), checked with clients the
+// bridge did not write:
 // Foxglove's own ws-protocol client (@foxglove/ws-protocol over the `ws` package) and
 // Foxglove's OMG IDL parser + CDR decoder (@foxglove/omgidl-parser, -serialization).
 //
-//   node bridge_test.mjs --bin BUILD/bin --repo REPO --domain N --work DIR [--only NAME]
+//   node bridge_test.mjs --bin BUILD/bin --repo REPO --domain N --work DIR [--stall-seconds S]
 //
-// Every check prints "ok" or "FAIL"; the exit code is 1 when one failed, 0 otherwise. The
-// stack is started in its own process group and killed (TERM, then KILL) on every exit path.
-import { spawn, spawnSync } from "node:child_process";
-import { randomBytes } from "node:crypto";
+// Every check prints "ok" or "FAIL"; the exit code is 1 when one failed, 0 otherwise.
+import { spawnSync } from "node:child_process";
 import fs from "node:fs";
+import { createRequire } from "node:module";
 import net from "node:net";
 import path from "node:path";
 
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 import wsProtocol from "@foxglove/ws-protocol";
-import { createRequire } from "node:module";
 import WebSocket from "ws";
+
+import {
+  BIN, CONTROL_TOKEN, PORT, READ_TOKEN, REPO, VEHICLE, WORK, arg, check, killStack, recording, result, show, sleep,
+  stopStack, until,
+} from "./harness.mjs";
 
 const { FoxgloveClient } = wsProtocol;
 // The console's own decoder (services/bridge/www/cdr.js), checked against Foxglove's.
 const consoleCdr = createRequire(import.meta.url)("../../../services/bridge/www/cdr.js");
 
-// ---- arguments ------------------------------------------------------------------------
-const argv = process.argv.slice(2);
-const arg = (name, fallback) => {
-  const i = argv.indexOf(`--${name}`);
-  return i >= 0 ? argv[i + 1] : fallback;
-};
-const BIN = path.resolve(arg("bin"));
-const REPO = path.resolve(arg("repo"));
-const DOMAIN = Number(arg("domain", "190"));
-const WORK = path.resolve(arg("work", "/tmp/uuv_bridge_test"));
-const VEHICLE = "bridge-test";
 const STALL_S = Number(arg("stall-seconds", "60"));
-const READ_TOKEN = randomBytes(16).toString("hex");
-const CONTROL_TOKEN = randomBytes(16).toString("hex");
-
-let failures = 0;
-function check(ok, what, detail = "") {
-  console.log(`${ok ? "ok  " : "FAIL"} ${what}${!ok && detail ? `: ${detail}` : ""}`);
-  if (!ok) failures += 1;
-  return ok;
-}
-const show = (v) => JSON.stringify(v, (_k, x) => (typeof x === "bigint" ? x.toString() : x));
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-/// Resolves with the first value `probe()` returns that is not undefined, polling; rejects
-/// with `what` after `ms` (a generous bound: no timing is asserted, only that it happens).
-async function until(probe, what, ms = 60000) {
-  const end = Date.now() + ms;
-  for (;;) {
-    const v = await probe();
-    if (v !== undefined && v !== false) return v;
-    if (Date.now() > end) throw new Error(`timed out waiting for ${what}`);
-    await sleep(50);
-  }
-}
-
-// ---- the stack --------------------------------------------------------------------------
-fs.rmSync(WORK, { recursive: true, force: true });
-fs.mkdirSync(WORK, { recursive: true });
-const tokenFile = path.join(WORK, "tokens");
-fs.writeFileSync(tokenFile, `read: ${READ_TOKEN}\ncontrol: ${CONTROL_TOKEN}\n`, { mode: 0o600 });
-
-async function freePort() {
-  return new Promise((resolve) => {
-    const s = net.createServer();
-    s.listen(0, "127.0.0.1", () => {
-      const { port } = s.address();
-      s.close(() => resolve(port));
-    });
-  });
-}
-const PORT = await freePort();
-const recording = path.join(WORK, "run.mcap");
-const common = (name) => `[--domain, "\${domain_id}", --vehicle-id, "\${vehicle_id}", --vehicle, "\${vehicle}",
-           --profiles, "\${profiles}", --clock, "\${clock}", --rate, "\${control_rate_hz}"`;
-const launchYaml = `# written by tests/bridge/node/bridge_test.mjs
-domain_id: ${DOMAIN}
-vehicle_id: ${VEHICLE}
-vehicle: ${REPO}/configs/vehicles/seamor.yaml
-profiles: ${REPO}/configs/dds/profiles.xml
-clock: lockstep
-control_rate_hz: 100
-services:
-  - name: recorder
-    exec: uuv_bag
-    args: [record, -o, "${recording}", --domain, "\${domain_id}", --vehicle, "\${vehicle}",
-           --profiles, "\${profiles}", --clock, "\${clock}", --rate, "\${control_rate_hz}"]
-  - name: trajectory_generator
-    exec: uuv_trajectory_generator
-    args: ${common()}]
-  - name: controller
-    exec: uuv_controller
-    args: ${common()}]
-  - name: plant_simulator
-    exec: uuv_plant_simulator
-    args: ${common()}, --arm, --arm-delay, "0.5"]
-  - name: bridge
-    exec: uuv_bridge
-    args: ${common()}, --port, "${PORT}", --token-file, "${tokenFile}",
-           --allow-origin, "http://console.example", --report, "${WORK}/bridge_report.json"]
-`;
-const launchFile = path.join(WORK, "launch.yaml");
-fs.writeFileSync(launchFile, launchYaml);
-const stackLog = fs.openSync(path.join(WORK, "stack.log"), "w");
-const stack = spawn(path.join(BIN, "uuv_launch"), [launchFile], {
-  detached: true, // its own process group: killed as a whole below
-  stdio: ["ignore", stackLog, stackLog],
-});
-let stackExited = false;
-stack.on("exit", () => {
-  stackExited = true;
-});
-function killStack(signal) {
-  if (stackExited) return;
-  try {
-    process.kill(-stack.pid, signal);
-  } catch {
-    // already gone
-  }
-}
-async function stopStack() {
-  killStack("SIGTERM");
-  const end = Date.now() + 20000;
-  while (!stackExited && Date.now() < end) await sleep(100);
-  killStack("SIGKILL");
-}
-process.on("exit", () => killStack("SIGKILL"));
-for (const s of ["SIGINT", "SIGTERM"])
-  process.on(s, () => {
-    killStack("SIGKILL");
-    process.exit(1);
-  });
 
 // ---- clients -----------------------------------------------------------------------------
 const url = (token, extra = "") =>
@@ -612,5 +504,5 @@ try {
 }
 clearTimeout(watchdog);
 await stopStack();
-console.log(failures === 0 ? "all checks passed" : `${failures} check(s) failed`);
-process.exit(failures === 0 ? 0 : 1);
+console.log(result.failures === 0 ? "all checks passed" : `${result.failures} check(s) failed`);
+process.exit(result.failures === 0 ? 0 : 1);
