@@ -4,12 +4,13 @@ BUILD   ?= build
 JOBS    ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-# Debian packages the build, the tests and the demo need (clang, clang-format: the lint tests).
+# Debian packages the build, the tests and the demo need (clang, clang-format: the lint tests;
+# chromium: the bridge console test, headless).
 APT_PACKAGES := cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev \
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libzstd-dev \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools python3 python3-matplotlib \
   iproute2 procps faketime tcpdump docker-compose nlohmann-json3-dev cyclonedds-dev cyclonedds-tools \
-  clang clang-format libboost-dev
+  clang clang-format libboost-dev chromium
 
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 

@@ -1,6 +1,6 @@
 # uuv_bridge tests (label bridge). The Node tests use Foxglove's own client and decoder
 # (tests/bridge/node, installed by `make deps`); without node or them they are skipped (77).
-# DDS domains 190-199; each test runs in its own network namespace when run as root.
+# DDS domains 190-192; each test runs in its own network namespace when run as root.
 if(TARGET uuv_bridge_server)
   uuv_add_test(test_bridge_protocol SOURCES test_protocol.cpp LIBS uuv_bridge_server LABELS bridge)
 endif()
@@ -12,6 +12,14 @@ if(TARGET uuv_bridge AND UUV_NODE)
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 190
             --work ${CMAKE_CURRENT_BINARY_DIR}/foxglove_client)
   set_tests_properties(bridge_foxglove_client PROPERTIES LABELS "bridge;dds" TIMEOUT 400
+                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  # The same on the realtime stack (the wall clock as stack time).
+  add_test(NAME bridge_foxglove_client_realtime
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_isolated.sh bridge_rt
+            ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${UUV_NODE} bridge_test.mjs
+            --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 192 --clock realtime
+            --work ${CMAKE_CURRENT_BINARY_DIR}/foxglove_client_realtime)
+  set_tests_properties(bridge_foxglove_client_realtime PROPERTIES LABELS "bridge;dds" TIMEOUT 400
                        SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
   # The console in Debian's chromium (headless, playwright-core); skipped without chromium.
   # Its screenshot: <build>/tests/bridge/console/console.png.

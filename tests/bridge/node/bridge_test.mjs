@@ -1,12 +1,14 @@
-// uuv_bridge against a running lockstep sim stack (harness.mjs), checked with clients the
+// uuv_bridge against a running sim stack (harness.mjs: lockstep or realtime), checked with clients the
 // bridge did not write:
 // Foxglove's own ws-protocol client (@foxglove/ws-protocol over the `ws` package) and
 // Foxglove's OMG IDL parser + CDR decoder (@foxglove/omgidl-parser, -serialization).
 //
-//   node bridge_test.mjs --bin BUILD/bin --repo REPO --domain N --work DIR [--stall-seconds S]
+//   node bridge_test.mjs --bin BUILD/bin --repo REPO --domain N --work DIR [--clock lockstep|realtime]
+//                   [--stall-seconds S]
 //
 // Every check prints "ok" or "FAIL"; the exit code is 1 when one failed, 0 otherwise.
 import { spawnSync } from "node:child_process";
+import { randomBytes } from "node:crypto";
 import fs from "node:fs";
 import { createRequire } from "node:module";
 import net from "node:net";
@@ -18,7 +20,7 @@ import wsProtocol from "@foxglove/ws-protocol";
 import WebSocket from "ws";
 
 import {
-  BIN, CONTROL_TOKEN, PORT, READ_TOKEN, REPO, VEHICLE, WORK, arg, check, killStack, recording, result, show, sleep,
+  BIN, CLOCK, CONTROL_TOKEN, PORT, READ_TOKEN, REPO, VEHICLE, WORK, arg, check, killStack, recording, result, show, sleep,
   stopStack, until,
 } from "./harness.mjs";
 
@@ -88,6 +90,39 @@ function exportCsv(topic) {
   const [head, ...rows] = fs.readFileSync(out, "utf8").trim().split("\n");
   const cols = head.split(",");
   return rows.map((line) => Object.fromEntries(line.split(",").map((v, i) => [cols[i], v])));
+}
+
+/// A client that subscribes to `subscriptions` and then never reads again: a plain TCP
+/// socket with a hand-made handshake and one masked frame (a WebSocket library would resume
+/// reading on its own).
+function stalledClient(subscriptions) {
+  return new Promise((resolve, reject) => {
+    const sock = net.connect(PORT, "127.0.0.1", () => {
+      sock.write(`GET /?token=${READ_TOKEN} HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n` +
+        "Connection: Upgrade\r\nSec-WebSocket-Version: 13\r\n" +
+        `Sec-WebSocket-Key: ${randomBytes(16).toString("base64")}\r\nSec-WebSocket-Protocol: foxglove.sdk.v1\r\n\r\n`);
+    });
+    let head = "";
+    const onData = (d) => {
+      head += d.toString("latin1");
+      if (!head.includes("\r\n\r\n")) return;
+      sock.off("data", onData);
+      if (!head.startsWith("HTTP/1.1 101")) {
+        reject(new Error(`stalled client handshake: ${head.split("\r\n")[0]}`));
+        return;
+      }
+      const payload = Buffer.from(JSON.stringify({ op: "subscribe", subscriptions }));
+      const mask = randomBytes(4);
+      const header = payload.length < 126 ? Buffer.from([0x81, 0x80 | payload.length])
+        : Buffer.from([0x81, 0x80 | 126, payload.length >> 8, payload.length & 0xff]);
+      const masked = Buffer.from(payload.map((b, k) => b ^ mask[k % 4]));
+      sock.write(Buffer.concat([header, mask, masked]));
+      sock.pause(); // never read again
+      resolve(sock);
+    };
+    sock.on("data", onData);
+    sock.on("error", reject);
+  });
 }
 
 /// The bridge of this test's stack (its --port is unique on this host / namespace).
@@ -209,7 +244,12 @@ async function main() {
     "VehicleState fields decoded");
   await until(() => (ctl.got.times.length >= 5 ? true : undefined), "time messages");
   const lastTime = ctl.got.times[ctl.got.times.length - 1];
-  check(lastTime < 10n ** 15n, "time broadcasts the lockstep clock (sim time, not the wall clock)", String(lastTime));
+  if (CLOCK === "lockstep") {
+    check(lastTime < 10n ** 15n, "time broadcasts the lockstep clock (sim time, not the wall clock)", String(lastTime));
+  } else {
+    const offS = Math.abs(Number(lastTime) / 1e9 - Date.now() / 1000);
+    check(offS < 60, `time broadcasts the realtime stack clock (the wall clock, ${offS.toFixed(3)} s off)`);
+  }
   check(states.some((s) => s.ts === lastTime) || ctl.got.times.some((t) => states.some((s) => s.ts === t)),
     "time values are VehicleState stamps");
 
@@ -441,12 +481,10 @@ async function main() {
   {
     const bridgePid = findBridgePid();
     const rss0 = rssBytes(bridgePid);
-    const stalled = await rawConnect(READ_TOKEN, ["foxglove.sdk.v1"]);
-    await until(() => (stalled.early.length >= 2 ? true : undefined), "stalled client's advertise");
-    const chans = JSON.parse(stalled.early[1].data.toString()).channels;
-    stalled.ws.send(JSON.stringify({ op: "subscribe", subscriptions: chans.map((c, i) => ({ id: i + 1, channelId: c.id })) }));
-    await sleep(300);
-    stalled.ws._socket.pause(); // stops reading: the kernel buffers fill, then the bridge's queue
+    // Every channel 20 times over: megabytes within the stall, beyond any socket buffer.
+    const many = [];
+    for (let k = 0; k < 20; k += 1) for (const c of ctl.got.channels) many.push({ id: many.length + 1, channelId: c.id });
+    const stalled = await stalledClient(many);
     const seen0 = decoded("uuv/vehicle_state").length;
     const stamp0 = decoded("uuv/vehicle_state").at(-1).v.stamp_ns;
     await sleep(STALL_S * 1000);
@@ -454,9 +492,9 @@ async function main() {
     const seen1 = decoded("uuv/vehicle_state").length;
     const stamp1 = decoded("uuv/vehicle_state").at(-1).v.stamp_ns;
     check(seen1 - seen0 >= 10 * STALL_S, `another client kept receiving during the stall (${seen1 - seen0} states in ${STALL_S} s)`);
-    check(stamp1 > stamp0, "the lockstep loop kept stepping during the stall");
+    check(stamp1 > stamp0, "the stack kept running during the stall (its states advance)");
     check(rss1 - rss0 < 64 * 1024 * 1024, `bridge RSS bounded: ${(rss0 / 1e6).toFixed(1)} -> ${(rss1 / 1e6).toFixed(1)} MB`);
-    stalled.ws.terminate();
+    stalled.destroy();
   }
 
   // The stack's own values: the recording holds every VehicleState the bridge sent, equal.

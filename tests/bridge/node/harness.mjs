@@ -1,4 +1,5 @@
-// What the Node tests of uuv_bridge share: arguments, checks, and a lockstep sim stack
+// What the Node tests of uuv_bridge share: arguments, checks, and a sim stack (--clock
+// lockstep, the default, or realtime)
 // (uuv_launch: recorder, generator, controller, plant simulator, bridge on a free port with
 // fresh tokens) started in its own process group and killed (TERM, then KILL) on every exit.
 import { spawn } from "node:child_process";
@@ -18,6 +19,7 @@ export const REPO = path.resolve(arg("repo"));
 export const DOMAIN = Number(arg("domain", "190"));
 export const WORK = path.resolve(arg("work", "/tmp/uuv_bridge_test"));
 export const VEHICLE = "bridge-test";
+export const CLOCK = arg("clock", "lockstep"); // or realtime
 export const READ_TOKEN = randomBytes(16).toString("hex");
 export const CONTROL_TOKEN = randomBytes(16).toString("hex");
 
@@ -66,7 +68,7 @@ domain_id: ${DOMAIN}
 vehicle_id: ${VEHICLE}
 vehicle: ${REPO}/configs/vehicles/seamor.yaml
 profiles: ${REPO}/configs/dds/profiles.xml
-clock: lockstep
+clock: ${CLOCK}
 control_rate_hz: 100
 services:
   - name: recorder
