@@ -3,6 +3,25 @@
 # DDS domains 190-192; each test runs in its own network namespace when run as root.
 if(TARGET uuv_bridge_server)
   uuv_add_test(test_bridge_protocol SOURCES test_protocol.cpp LIBS uuv_bridge_server LABELS bridge)
+  # The client-frame parser as a fuzz target: replayed over its corpus by ctest; with
+  # -DUUV_FUZZ=ON also a libFuzzer binary in <build>/fuzz (tests/fuzz/README: how to run one).
+  foreach(exe fuzz_replay_bridge_frames fuzz_bridge_frames)
+    if(exe STREQUAL fuzz_bridge_frames AND NOT UUV_FUZZ)
+      continue()
+    endif()
+    add_executable(${exe} fuzz_bridge_frames.cpp)
+    target_include_directories(${exe} PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz)
+    target_link_libraries(${exe} PRIVATE uuv_bridge_server)
+    target_compile_options(${exe} PRIVATE ${UUV_WARNINGS})
+  endforeach()
+  target_sources(fuzz_replay_bridge_frames PRIVATE ${PROJECT_SOURCE_DIR}/tests/fuzz/replay_main.cpp)
+  add_test(NAME fuzz_replay_bridge_frames
+           COMMAND fuzz_replay_bridge_frames ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus)
+  set_tests_properties(fuzz_replay_bridge_frames PROPERTIES LABELS "fuzz;bridge" TIMEOUT 300)
+  if(UUV_FUZZ)
+    target_link_options(fuzz_bridge_frames PRIVATE -fsanitize=fuzzer)
+    set_target_properties(fuzz_bridge_frames PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+  endif()
 endif()
 find_program(UUV_NODE node)
 if(TARGET uuv_bridge AND UUV_NODE)
