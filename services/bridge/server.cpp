@@ -40,6 +40,7 @@ constexpr std::string_view kAbortTopic = "uuv/abort";
 /// A client has this long to send its HTTP request head.
 constexpr auto kHandshakeTimeout = std::chrono::seconds(10);
 constexpr int kSendBuffer = 64 * 1024;
+constexpr std::size_t kMaxGoalOwners = 4096;
 
 std::string trim(std::string_view s) {
   const auto b = s.find_first_not_of(" \t");
@@ -154,6 +155,18 @@ struct Server::Impl : std::enable_shared_from_this<Server::Impl> {
   ServerCounters counters;
   std::set<std::shared_ptr<WsSession>> sessions;
   std::map<std::pair<std::string, std::uint32_t>, std::weak_ptr<WsSession>> goal_owner;
+
+  /// Who sent goal `goal_id` of `vehicle` (its statuses go back to that client). Entries of
+  /// clients that are gone are dropped when the map grows (it holds at most a few thousand).
+  void remember_goal(const std::string& vehicle, std::uint32_t goal_id,
+                     std::weak_ptr<WsSession> session) {
+    if (goal_owner.size() >= kMaxGoalOwners) {
+      for (auto it = goal_owner.begin(); it != goal_owner.end();)
+        it = it->second.expired() ? goal_owner.erase(it) : std::next(it);
+      if (goal_owner.size() >= kMaxGoalOwners) goal_owner.erase(goal_owner.begin());
+    }
+    goal_owner[{vehicle, goal_id}] = std::move(session);
+  }
 
   void do_accept();
   void broadcast(std::uint32_t channel_id, std::uint64_t ts,
@@ -353,7 +366,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
         error(why);
         return;
       }
-      server_->goal_owner[{vehicle, goal_id}] = weak_from_this();
+      server_->remember_goal(vehicle, goal_id, weak_from_this());
       ++server_->counters.goals_sent;
       status(StatusLevel::kInfo,
              "abort: hold goal " + std::to_string(goal_id) + " sent (vehicle " + vehicle + ")");
@@ -383,7 +396,7 @@ class WsSession : public std::enable_shared_from_this<WsSession> {
       error(why);
       return;
     }
-    server_->goal_owner[{vehicle, goal_id}] = weak_from_this();
+    server_->remember_goal(vehicle, goal_id, weak_from_this());
     ++server_->counters.goals_sent;
     status(StatusLevel::kInfo,
            "goal " + std::to_string(goal_id) + ": sent (vehicle " + vehicle + ")");

@@ -20,8 +20,8 @@ import wsProtocol from "@foxglove/ws-protocol";
 import WebSocket from "ws";
 
 import {
-  BIN, CLOCK, CONTROL_TOKEN, PORT, READ_TOKEN, REPO, VEHICLE, WORK, arg, check, killStack, recording, result, show, sleep,
-  stopStack, until,
+  BIN, CLOCK, CONTROL_TOKEN, DOMAIN, PORT, READ_TOKEN, REPO, VEHICLE, WORK, arg, check, freePort, killStack, recording,
+  result, show, sleep, spawnGroup, stopGroup, stopStack, tokenFile, until,
 } from "./harness.mjs";
 
 const { FoxgloveClient } = wsProtocol;
@@ -524,6 +524,55 @@ async function main() {
   const leaked = refusedIds.filter((id) => goals.includes(id));
   check(leaked.length === 0, `no refused goal reached DDS (${refusedIds.length} refused)`, leaked.join(","));
   check(goals.includes(7001) && goals.includes(7002), "the accepted and the infeasible goal did reach DDS");
+
+  // A replay: `uuv_bag play` of the recording -> a bridge of its own; the client sees the
+  // recorded states, stamps and stack time.
+  {
+    const port2 = await freePort();
+    const common = ["--domain", String(DOMAIN), "--vehicle-id", VEHICLE, "--vehicle", `${REPO}/configs/vehicles/seamor.yaml`,
+      "--profiles", `${REPO}/configs/dds/profiles.xml`, "--clock", CLOCK];
+    const bridge2 = spawnGroup(path.join(BIN, "uuv_bridge"), [...common, "--port", String(port2), "--token-file", tokenFile],
+      "replay_bridge.log");
+    const connect2 = () => new Promise((resolve) => {
+      const ws = new WebSocket(`ws://127.0.0.1:${port2}/?token=${READ_TOKEN}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+      ws.on("error", () => resolve(undefined));
+      ws.on("open", () => resolve(ws));
+    });
+    await until(async () => {
+      const probe = await connect2();
+      probe?.close();
+      return probe ? true : undefined;
+    }, "the replay bridge");
+    // A new connection for the client: it must see the handshake (open) itself.
+    const client2 = new FoxgloveClient({
+      ws: new WebSocket(`ws://127.0.0.1:${port2}/?token=${READ_TOKEN}`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]),
+    });
+    const got2 = { channels: [], messages: [], times: [] };
+    client2.on("advertise", (c) => got2.channels.push(...c));
+    client2.on("message", (m) => got2.messages.push(m));
+    client2.on("time", (t) => got2.times.push(t.timestamp));
+    await until(() => (got2.channels.length >= 7 ? true : undefined), "replay advertise");
+    const vs = got2.channels.find((c) => c.topic === "uuv/vehicle_state");
+    const reader2 = decoderFor(vs);
+    client2.subscribe(vs.id);
+    const play = spawnGroup(path.join(BIN, "uuv_bag"), ["play", recording, ...common, "--topics", "uuv/vehicle_state",
+      "--wait-match", "10", "--rate", "2"], "replay_play.log");
+    await until(() => (got2.messages.length >= 20 ? true : undefined), "replayed states through the bridge", 60000);
+    let same = 0;
+    let differ = "";
+    for (const m of got2.messages) {
+      const v = reader2.readMessage(m.data);
+      const r = recBySeq.get(String(v.seq));
+      if (r && Number(r.stamp_ns) === Number(v.stamp_ns) && Number(r.depth_m) === v.depth_m) same += 1;
+      else differ ||= `seq ${v.seq}`;
+    }
+    check(differ === "" && same >= 20, `replay: ${same} states through the bridge equal the recording's`, differ);
+    const recStamps = new Set(rec.map((r) => r.stamp_ns));
+    check(got2.times.length > 0 && got2.times.every((t) => recStamps.has(String(t))), "replay: time = the recorded stack time");
+    client2.close();
+    await stopGroup(play);
+    await stopGroup(bridge2);
+  }
   const report = JSON.parse(fs.readFileSync(path.join(WORK, "bridge_report.json"), "utf8"));
   check(report.goals_refused > 0 && report.clients_accepted >= 8, "bridge report: counters", JSON.stringify(report));
   check(report.data_dropped > 0, `the stalled client's data was dropped (${report.data_dropped} messages)`);

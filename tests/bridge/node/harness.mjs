@@ -47,10 +47,10 @@ export async function until(probe, what, ms = 60000) {
 // ---- the stack --------------------------------------------------------------------------
 fs.rmSync(WORK, { recursive: true, force: true });
 fs.mkdirSync(WORK, { recursive: true });
-const tokenFile = path.join(WORK, "tokens");
+export const tokenFile = path.join(WORK, "tokens");
 fs.writeFileSync(tokenFile, `read: ${READ_TOKEN}\ncontrol: ${CONTROL_TOKEN}\n`, { mode: 0o600 });
 
-async function freePort() {
+export async function freePort() {
   return new Promise((resolve) => {
     const s = net.createServer();
     s.listen(0, "127.0.0.1", () => {
@@ -114,7 +114,41 @@ export async function stopStack() {
   while (!stackExited && Date.now() < end) await sleep(100);
   killStack("SIGKILL");
 }
-process.on("exit", () => killStack("SIGKILL"));
+const others = [];
+/// Another process of the test, in its own process group, killed with the stack.
+export function spawnGroup(cmd, args, logName) {
+  const log = fs.openSync(path.join(WORK, logName), "w");
+  const p = spawn(cmd, args, { detached: true, stdio: ["ignore", log, log] });
+  p.exited = false;
+  p.on("exit", () => {
+    p.exited = true;
+  });
+  others.push(p);
+  return p;
+}
+export async function stopGroup(p) {
+  const kill = (sig) => {
+    try {
+      if (!p.exited) process.kill(-p.pid, sig);
+    } catch {
+      // already gone
+    }
+  };
+  kill("SIGTERM");
+  const end = Date.now() + 10000;
+  while (!p.exited && Date.now() < end) await sleep(100);
+  kill("SIGKILL");
+}
+process.on("exit", () => {
+  killStack("SIGKILL");
+  for (const p of others) {
+    try {
+      if (!p.exited) process.kill(-p.pid, "SIGKILL");
+    } catch {
+      // already gone
+    }
+  }
+});
 for (const s of ["SIGINT", "SIGTERM"])
   process.on(s, () => {
     killStack("SIGKILL");
