@@ -1,6 +1,6 @@
 # uuv_bridge tests (label bridge). The Node tests use Foxglove's own client and decoder
 # (tests/bridge/node, installed by `make deps`); without node or them they are skipped (77).
-# DDS domains 190-192; each test runs in its own network namespace when run as root.
+# DDS domains 190-193; each test runs in its own network namespace when run as root.
 if(TARGET uuv_bridge_server)
   uuv_add_test(test_bridge_protocol SOURCES test_protocol.cpp LIBS uuv_bridge_server LABELS bridge)
   # The client-frame parser as a fuzz target: replayed over its corpus by ctest; with
@@ -40,6 +40,15 @@ if(TARGET uuv_bridge AND UUV_NODE)
             --work ${CMAKE_CURRENT_BINARY_DIR}/foxglove_client_realtime)
   set_tests_properties(bridge_foxglove_client_realtime PROPERTIES LABELS "bridge;dds" TIMEOUT 400
                        SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+  # Secured (DDS-Security, a fresh keystore): the bridge authenticates as `bridge`, reads
+  # everything and publishes goals (configs/security/policy.yaml).
+  add_test(NAME bridge_foxglove_client_secure
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_isolated.sh bridge_sec
+            ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${UUV_NODE} bridge_test.mjs
+            --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 193 --secure
+            --stall-seconds 10 --work ${CMAKE_CURRENT_BINARY_DIR}/foxglove_client_secure)
+  set_tests_properties(bridge_foxglove_client_secure PROPERTIES LABELS "bridge;dds;security"
+                       TIMEOUT 400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
   # The console in Debian's chromium (headless, playwright-core); skipped without chromium.
   # Its screenshot: <build>/tests/bridge/console/console.png.
   add_test(NAME bridge_console_browser

@@ -3,7 +3,7 @@
 // Foxglove's own ws-protocol client (@foxglove/ws-protocol over the `ws` package) and
 // Foxglove's OMG IDL parser + CDR decoder (@foxglove/omgidl-parser, -serialization).
 //
-//   node bridge_test.mjs --bin BUILD/bin --repo REPO --domain N --work DIR [--clock lockstep|realtime]
+//   node bridge_test.mjs --bin BUILD/bin --repo REPO --domain N --work DIR [--clock lockstep|realtime] [--secure]
 //                   [--stall-seconds S]
 //
 // Every check prints "ok" or "FAIL"; the exit code is 1 when one failed, 0 otherwise.
@@ -21,7 +21,7 @@ import WebSocket from "ws";
 
 import {
   BIN, CLOCK, CONTROL_TOKEN, DOMAIN, PORT, READ_TOKEN, REPO, VEHICLE, WORK, arg, check, freePort, killStack, recording,
-  result, show, sleep, spawnGroup, stopGroup, stopStack, tokenFile, until,
+  result, SECURE, show, sleep, spawnGroup, stopGroup, stopStack, tokenFile, until,
 } from "./harness.mjs";
 
 const { FoxgloveClient } = wsProtocol;
@@ -526,8 +526,8 @@ async function main() {
   check(goals.includes(7001) && goals.includes(7002), "the accepted and the infeasible goal did reach DDS");
 
   // A replay: `uuv_bag play` of the recording -> a bridge of its own; the client sees the
-  // recorded states, stamps and stack time.
-  {
+  // recorded states, stamps and stack time. (Secured: the player has no identity of its own.)
+  if (!SECURE) {
     const port2 = await freePort();
     const common = ["--domain", String(DOMAIN), "--vehicle-id", VEHICLE, "--vehicle", `${REPO}/configs/vehicles/seamor.yaml`,
       "--profiles", `${REPO}/configs/dds/profiles.xml`, "--clock", CLOCK];
@@ -572,6 +572,11 @@ async function main() {
     client2.close();
     await stopGroup(play);
     await stopGroup(bridge2);
+  }
+  if (SECURE) {
+    const log = fs.readFileSync(path.join(WORK, "stack.log"), "utf8");
+    check(/\[bridge\s*\].*DDS-Security on: identity 'bridge'/.test(log),
+      "secured: the bridge is a DDS-Security participant with its own identity (and the goals above went through)");
   }
   const report = JSON.parse(fs.readFileSync(path.join(WORK, "bridge_report.json"), "utf8"));
   check(report.goals_refused > 0 && report.clients_accepted >= 8, "bridge report: counters", JSON.stringify(report));

@@ -2,7 +2,7 @@
 // lockstep, the default, or realtime)
 // (uuv_launch: recorder, generator, controller, plant simulator, bridge on a free port with
 // fresh tokens) started in its own process group and killed (TERM, then KILL) on every exit.
-import { spawn } from "node:child_process";
+import { spawn, spawnSync } from "node:child_process";
 import { randomBytes } from "node:crypto";
 import fs from "node:fs";
 import net from "node:net";
@@ -91,10 +91,24 @@ services:
 `;
 const launchFile = path.join(WORK, "launch.yaml");
 fs.writeFileSync(launchFile, launchYaml);
+// --secure: a fresh keystore (configs/security/policy.yaml, the bridge's identity included);
+// every service authenticates as its launch name.
+export const SECURE = process.argv.includes("--secure");
+const env = { ...process.env };
+delete env.UUV_SECURITY;
+if (SECURE) {
+  const keystore = path.join(WORK, "keystore");
+  for (const args of [["init", keystore, "--policy", `${REPO}/configs/security/policy.yaml`], ["add", keystore, "--all"]]) {
+    const r = spawnSync(path.join(BIN, "uuv_keys"), args, { encoding: "utf8" });
+    if (r.status !== 0) throw new Error(`uuv_keys ${args.join(" ")}: ${r.stderr}`);
+  }
+  env.UUV_SECURITY = keystore;
+}
 const stackLog = fs.openSync(path.join(WORK, "stack.log"), "w");
 const stack = spawn(path.join(BIN, "uuv_launch"), [launchFile], {
   detached: true, // its own process group: killed as a whole below
   stdio: ["ignore", stackLog, stackLog],
+  env,
 });
 let stackExited = false;
 stack.on("exit", () => {
