@@ -95,7 +95,15 @@ function exportCsv(topic) {
 /// A client that subscribes to `subscriptions` and then never reads again: a plain TCP
 /// socket with a hand-made handshake and one masked frame (a WebSocket library would resume
 /// reading on its own).
-function stalledClient(subscriptions) {
+function maskedTextFrame(text) {
+  const payload = Buffer.from(text);
+  const mask = randomBytes(4);
+  const header = payload.length < 126 ? Buffer.from([0x81, 0x80 | payload.length])
+    : Buffer.from([0x81, 0x80 | 126, payload.length >> 8, payload.length & 0xff]);
+  return Buffer.concat([header, mask, Buffer.from(payload.map((b, k) => b ^ mask[k % 4]))]);
+}
+
+function stalledClient(subscriptions, extraFrames = 0) {
   return new Promise((resolve, reject) => {
     const sock = net.connect(PORT, "127.0.0.1", () => {
       sock.write(`GET /?token=${READ_TOKEN} HTTP/1.1\r\nHost: 127.0.0.1\r\nUpgrade: websocket\r\n` +
@@ -111,12 +119,9 @@ function stalledClient(subscriptions) {
         reject(new Error(`stalled client handshake: ${head.split("\r\n")[0]}`));
         return;
       }
-      const payload = Buffer.from(JSON.stringify({ op: "subscribe", subscriptions }));
-      const mask = randomBytes(4);
-      const header = payload.length < 126 ? Buffer.from([0x81, 0x80 | payload.length])
-        : Buffer.from([0x81, 0x80 | 126, payload.length >> 8, payload.length & 0xff]);
-      const masked = Buffer.from(payload.map((b, k) => b ^ mask[k % 4]));
-      sock.write(Buffer.concat([header, mask, masked]));
+      sock.write(maskedTextFrame(JSON.stringify({ op: "subscribe", subscriptions })));
+      // Bad frames, each answered by an error status (a control message, never dropped).
+      if (extraFrames > 0) sock.write(Buffer.concat(Array.from({ length: extraFrames }, () => maskedTextFrame("x"))));
       sock.pause(); // never read again
       resolve(sock);
     };
@@ -495,6 +500,13 @@ async function main() {
     check(stamp1 > stamp0, "the stack kept running during the stall (its states advance)");
     check(rss1 - rss0 < 64 * 1024 * 1024, `bridge RSS bounded: ${(rss0 / 1e6).toFixed(1)} -> ${(rss1 / 1e6).toFixed(1)} MB`);
     stalled.destroy();
+    // A client that provokes error statuses and never reads them: its control queue
+    // overflows and the bridge disconnects it.
+    const flooder = await stalledClient([], 30000);
+    await until(() => (fs.readFileSync(path.join(WORK, "stack.log"), "utf8").includes("control queue full") ? true : undefined),
+      "the bridge to disconnect the client whose control queue overflowed");
+    flooder.destroy();
+    check(true, "control-queue overflow: the client was disconnected");
   }
 
   // The stack's own values: the recording holds every VehicleState the bridge sent, equal.
@@ -580,6 +592,7 @@ async function main() {
   }
   const report = JSON.parse(fs.readFileSync(path.join(WORK, "bridge_report.json"), "utf8"));
   check(report.goals_refused > 0 && report.clients_accepted >= 8, "bridge report: counters", JSON.stringify(report));
+  check(report.clients_overflowed >= 1, `bridge report: ${report.clients_overflowed} client(s) disconnected on overflow`);
   check(report.data_dropped > 0, `the stalled client's data was dropped (${report.data_dropped} messages)`);
 }
 
