@@ -31,6 +31,7 @@ add_subdirectory(security)
 add_subdirectory(fuzz)
 add_subdirectory(docs)
 add_subdirectory(results)
+add_subdirectory(bridge)  # uuv_bridge (label bridge); its tests need the DDS build's targets
 
 # Lint (label lint): the committed .clang-format, and no comma operator (clang's -Wcomma over
 # the translation units of compile_commands.json). Both read tools/format_exclude.txt. A
