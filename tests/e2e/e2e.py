@@ -37,6 +37,11 @@ class Failure(Exception):
     pass
 
 
+class Skip(Exception):
+    """The case could not judge what it checks here (the reason says why): exit 77, which
+    ctest reports as skipped (SKIP_RETURN_CODE 77), never as passed."""
+
+
 def check(cond, msg):
     if not cond:
         raise Failure(msg)
@@ -632,8 +637,13 @@ def restart_controller_repeatedly(args, tmp):
         s.start("controller", "uuv_controller")
         s.start("trajectory_generator", "uuv_trajectory_generator")
         s.start("mission_planner", "uuv_mission_planner", ["--mission", m])
-        rec.wait_rows("uuv/thrust_command", tracking, 30, "controller TRACKING before the first kill")
-        check(True, "controller tracking before the first kill (recorded TRACKING commands)")
+        rows = rec.wait_rows("uuv/thrust_command", lambda rs: sum(r["mode"] == "TRACKING" for r in rs) >= 10,
+                             30, "10 TRACKING commands before the first kill")
+        first = [r for r in rows if r["mode"] == "TRACKING"]
+        forces = [float(r["heave_force_n"]) for r in first]
+        check(all(math.isfinite(f) for f in forces) and any(f != 0.0 for f in forces),
+              f"controller tracking before the first kill: {len(first)} recorded TRACKING commands, "
+              f"finite, not all 0 N (heave {min(forces):.1f} .. {max(forces):.1f} N)")
         for i in range(cycles):
             s.kill("controller")
             time.sleep(0.3)
@@ -744,6 +754,9 @@ def run_cases(cases, prefix, extra_args=()):
     except Failure as e:
         print(f"FAILED: {e}\n(logs and files kept in {tmp})")
         return 1
+    except Skip as e:
+        print(f"SKIPPED: {e}\n(logs and files kept in {tmp})")
+        return 77
     print(f"PASSED {args.case}")
     if not args.keep:
         subprocess.run(["rm", "-rf", tmp])

@@ -24,7 +24,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from e2e import Failure, Stack, check, launch_text, run_cases, read_csv  # noqa: E402
+from e2e import Failure, Skip, Stack, check, launch_text, run_cases, read_csv  # noqa: E402
 from hil_truth import truth  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "security"))
 import stack_keystore  # noqa: E402
@@ -38,14 +38,14 @@ CASES = {}
 # depth sensor more than 10 ms late (the "overruns" of their summaries). A stall of the
 # machine (other jobs; it starves even SCHED_FIFO threads) freezes the emulated water and
 # bunches the readings: at 0.8 m/s a 12 ms stall alone moved a leg's error by 5 mm
-# (measured). Then the run says so and asserts only LOOSE_BOUND_M (the loop stays bounded).
-# Override with UUV_HIL_LEG_BOUND_M / UUV_HIL_EST_LEG_BOUND_M. Measured (10 runs,
-# a new goal planned from the reference): true 1.0-2.9 mm per leg (worst: leg 1, from the
-# surface), the planner's 3.9-5.3 mm; before (from the measured state): true 1.4-6.2 mm,
-# the planner's 3.0-8.3 mm.
+# (measured). Then the run reports the late steps, makes every check that does not depend on
+# real time, and exits 77 (skipped, with that reason): a looser bound is never passed in the
+# 5 mm one's place. Override with UUV_HIL_LEG_BOUND_M / UUV_HIL_EST_LEG_BOUND_M. Measured
+# (10 runs, a new goal planned from the reference): true 1.0-2.9 mm per leg (worst: leg 1,
+# from the surface), the planner's 3.9-5.3 mm; before (from the measured state): true
+# 1.4-6.2 mm, the planner's 3.0-8.3 mm.
 LEG_BOUND_M = float(os.environ.get("UUV_HIL_LEG_BOUND_M", "0.005"))
 EST_LEG_BOUND_M = float(os.environ.get("UUV_HIL_EST_LEG_BOUND_M", "0.008"))
-LOOSE_BOUND_M = 0.3
 REALTIME_OVERRUNS = 0    # emulator plant steps + depth-sensor ticks more than 10 ms late
 ESTIMATOR_V_RMS_MPS = 0.03  # the model-based filter: ~6 mm/s; the old constant-acceleration one: ~94 mm/s
 ARM_DELAY_S = 2.0     # hil.yaml's --arm-delay
@@ -141,12 +141,11 @@ def hil_launch_mission(args, tmp):
         late[name] = int(m.group(1))
     overruns = sum(late.values())
     realtime = overruns <= REALTIME_OVERRUNS
-    bound = EST_LEG_BOUND_M if realtime else LOOSE_BOUND_M
-    print(f"  late by > 10 ms: {late['vehicle_emulator']} emulator plant steps, {late['depth_sensor']} depth-sensor ticks: "
-          + ("real time kept" if realtime else
-             f"real time NOT kept (> {REALTIME_OVERRUNS}: the machine is loaded); the "
-             f"{LEG_BOUND_M * 1e3:.0f} / {EST_LEG_BOUND_M * 1e3:.0f} mm bounds are not judged, only "
-             f"{LOOSE_BOUND_M * 1e3:.0f} mm"))
+    late_text = (f"late by > 10 ms: {late['vehicle_emulator']} emulator plant steps, "
+                 f"{late['depth_sensor']} depth-sensor ticks")
+    print(f"  {late_text}: " + ("real time kept" if realtime else
+          f"real time NOT kept (> {REALTIME_OVERRUNS}: the machine is loaded); the "
+          f"{LEG_BOUND_M * 1e3:.0f} / {EST_LEG_BOUND_M * 1e3:.0f} mm bounds cannot be judged"))
     worst = 0.0
     for i, leg in enumerate(rep["legs"]):
         err = leg["max_depth_err_m"]
@@ -154,7 +153,9 @@ def hil_launch_mission(args, tmp):
         print(f"  leg {i + 1}: target {leg.get('target_m')} m, max |z - setpoint| {err * 1e3:.2f} mm, "
               f"arrival {leg['actual_s']:.2f} s (plan {leg['planned_s']:.2f} s)")
         check(leg["done"], f"leg {i + 1} done")
-        check(err <= bound, f"leg {i + 1} planner's depth error {err * 1e3:.2f} mm <= {bound * 1e3:.0f} mm")
+        if realtime:
+            check(err <= EST_LEG_BOUND_M,
+                  f"leg {i + 1} planner's depth error {err * 1e3:.2f} mm <= {EST_LEG_BOUND_M * 1e3:.0f} mm")
     print(f"  worst leg, the planner's figure (on the estimate): {worst * 1e3:.2f} mm")
     est = estimator_errors(args, tmp)
     print(f"  estimator vs the emulator's true plant state ({est['n']} states after 3 s): depth RMS "
@@ -167,9 +168,8 @@ def hil_launch_mission(args, tmp):
           ("met" if all(e is not None and e <= 0.005 for e in true_legs) else "NOT met") + ")")
     for i, e in enumerate(true_legs):
         check(e is not None, f"leg {i + 1}: states matched to the plant trace")
-        check(e <= (LEG_BOUND_M if realtime else LOOSE_BOUND_M),
-              f"leg {i + 1} true tracking error {e * 1e3:.2f} mm <= "
-              f"{(LEG_BOUND_M if realtime else LOOSE_BOUND_M) * 1e3:.0f} mm")
+        if realtime:
+            check(e <= LEG_BOUND_M, f"leg {i + 1} true tracking error {e * 1e3:.2f} mm <= {LEG_BOUND_M * 1e3:.0f} mm")
     if realtime:
         check(est["v_rms"] <= ESTIMATOR_V_RMS_MPS,
               f"estimator velocity RMS {est['v_rms'] * 1e3:.1f} mm/s <= {ESTIMATOR_V_RMS_MPS * 1e3:.0f} mm/s")
@@ -196,6 +196,10 @@ def hil_launch_mission(args, tmp):
           f"{(int(first_thrust['wall_ns']) - int(pwm[0]['wall_ns'])) / 1e9:.2f} s after the first sentence")
     bad = [r for r in pwm if int(r["wall_ns"]) < t_armed and any(u != 1500 for u in pulses(r))]
     check(not bad, "no thrust before arming")
+    if not realtime:
+        raise Skip(f"real time was not kept ({late_text}): the {LEG_BOUND_M * 1e3:.0f} mm true and "
+                   f"{EST_LEG_BOUND_M * 1e3:.0f} mm planner's per-leg bounds and the estimator's velocity "
+                   f"RMS were not judged; every other check passed")
 
 
 @case
