@@ -40,8 +40,13 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
+# ctest slots: 3 per core (cmake/UuvTestIsolation.cmake: a real-time stack takes 1, a CPU-bound
+# test 3); the 10 slowest tests are printed at the end, whatever the outcome.
+TEST_SLOTS ?= $(shell echo $$((3 * $$(nproc))))
 test: build
-	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS) --timeout 600
+	@rc=0; ctest --test-dir $(BUILD) --output-on-failure -j$(TEST_SLOTS) --timeout 600 \
+	  --output-junit $(abspath $(BUILD))/Testing/ctest.xml || rc=$$?; \
+	python3 tools/slowest_tests.py $(BUILD)/Testing/ctest.xml -n 10; exit $$rc
 
 # Only the security label (tests/security: rogue participants, capture, hot standby, ...);
 # `make test` runs it too.

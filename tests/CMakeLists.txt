@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+include(${PROJECT_SOURCE_DIR}/cmake/UuvTestIsolation.cmake)
 
 # uuv_add_test(NAME src... LIBS libs... [LABELS l...])
 function(uuv_add_test name)
@@ -8,7 +9,7 @@ function(uuv_add_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${UUV_WARNINGS})
   target_compile_definitions(${name} PRIVATE UUV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" ${UUV_TEST_CORE} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(core)
@@ -52,5 +53,5 @@ add_test(NAME lint_comma
                  --build-dir ${PROJECT_BINARY_DIR} --source-dir ${PROJECT_SOURCE_DIR}
                  --exclude ${uuv_lint_exclude} --clang ${UUV_CLANGXX} -j 2)
 set_tests_properties(lint_format PROPERTIES LABELS lint)
-# Two clang processes at a time: ctest -j2 runs nothing else beside it.
-set_tests_properties(lint_comma PROPERTIES LABELS lint PROCESSORS 2 TIMEOUT 1200)
+# Two clang processes at a time: nothing else runs beside it.
+set_tests_properties(lint_comma PROPERTIES LABELS lint ${UUV_TEST_ALONE} TIMEOUT 1200)

@@ -21,13 +21,13 @@ add_test(NAME bag_plot_smoke
                  ${CMAKE_BINARY_DIR}/bin/uuv_plot ${UUV_BAG_ARTIFACTS}/lockstep.mcap
                  ${CMAKE_CURRENT_BINARY_DIR}/plot_smoke)
 set_tests_properties(bag_recording_node_verify bag_plot_smoke PROPERTIES
-                     LABELS "dds;e2e" TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+                     LABELS "dds;e2e" TIMEOUT 300 SKIP_RETURN_CODE 77
                      FIXTURES_REQUIRED uuv_bag_lockstep_recording)
 
 # The recorder's JSON report with a file name that needs escaping (quote, backslash, tab,
 # non-ASCII): valid JSON, every key the tests and bench read. Domain 170 (tests/interop range).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME bag_report_json
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bag_report_json.py
+         COMMAND ${UUV_NETNS_RUN} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bag_report_json.py
                  ${CMAKE_BINARY_DIR}/bin 170)
 set_tests_properties(bag_report_json PROPERTIES LABELS dds TIMEOUT 120)

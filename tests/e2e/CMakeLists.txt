@@ -1,5 +1,5 @@
 # End-to-end tests of the distributed stack: separate processes on their own DDS domains.
-# RUN_SERIAL: real-time cases must not share the 2 cores with another stack.
+# Each case in its own network namespace, several at a time (cmake/UuvTestIsolation.cmake).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 set(UUV_E2E_CASES
   lockstep_equals_design:61
@@ -16,9 +16,9 @@ foreach(entry ${UUV_E2E_CASES})
   list(GET parts 0 name)
   list(GET parts 1 domain)
   add_test(NAME e2e_${name}
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e.py ${name}
+    COMMAND ${UUV_NETNS_RUN} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e.py ${name}
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain ${domain})
-  set_tests_properties(e2e_${name} PROPERTIES LABELS "dds;e2e" TIMEOUT 400 RUN_SERIAL TRUE)
+  set_tests_properties(e2e_${name} PROPERTIES LABELS "dds;e2e" TIMEOUT 400 ${UUV_DDS_ISOLATION})
 endforeach()
 include(vehicle.cmake)
 include(multihost.cmake)

@@ -10,7 +10,7 @@ foreach(entry ${UUV_E2E_ARMING_CASES})
   list(GET parts 0 name)
   list(GET parts 1 domain)
   add_test(NAME e2e_${name}
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/e2e_arming.py ${name}
+    COMMAND ${UUV_NETNS_RUN} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/e2e_arming.py ${name}
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain ${domain})
-  set_tests_properties(e2e_${name} PROPERTIES LABELS "dds;e2e" TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(e2e_${name} PROPERTIES LABELS "dds;e2e" TIMEOUT 300 ${UUV_DDS_ISOLATION})
 endforeach()

@@ -13,10 +13,10 @@ foreach(entry ${UUV_E2E_BAG_CASES})
   list(GET parts 0 name)
   list(GET parts 1 domain)
   add_test(NAME e2e_bag_${name}
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/e2e_bag.py ${name}
+    COMMAND ${UUV_NETNS_RUN} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/e2e_bag.py ${name}
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain ${domain}
             --artifacts ${UUV_BAG_ARTIFACTS})
-  set_tests_properties(e2e_bag_${name} PROPERTIES LABELS "dds;e2e" TIMEOUT 400 RUN_SERIAL TRUE)
+  set_tests_properties(e2e_bag_${name} PROPERTIES LABELS "dds;e2e" TIMEOUT 400 ${UUV_DDS_ISOLATION})
 endforeach()
 # lockstep_replay leaves its recording in ${UUV_BAG_ARTIFACTS} (lockstep.mcap + .expect):
 # the @mcap/core check and the plot smoke test (tests/bag/CMakeLists.txt) read it, so they

@@ -3,6 +3,6 @@
 # tests/e2e/CMakeLists.txt.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME e2e_lockstep_deterministic_under_load
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/e2e_lockstep.py deterministic_under_load
+  COMMAND ${UUV_NETNS_RUN} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_LIST_DIR}/e2e_lockstep.py deterministic_under_load
           --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 102)
-set_tests_properties(e2e_lockstep_deterministic_under_load PROPERTIES LABELS "dds;e2e" TIMEOUT 700 RUN_SERIAL TRUE)
+set_tests_properties(e2e_lockstep_deterministic_under_load PROPERTIES LABELS "dds;e2e" TIMEOUT 700 ${UUV_DDS_ISOLATION} ${UUV_TEST_ALONE})

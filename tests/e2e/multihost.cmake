@@ -13,5 +13,5 @@ foreach(entry ${UUV_E2E_MULTIHOST_CASES})
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_multihost.py ${name}
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain ${domain})
   set_tests_properties(e2e_multihost_${name} PROPERTIES LABELS "dds;e2e;multihost"
-                       TIMEOUT 400 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+                       TIMEOUT 400 PROCESSORS 1 SKIP_RETURN_CODE 77)
 endforeach()

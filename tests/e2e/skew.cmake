@@ -10,5 +10,5 @@ foreach(entry ahead:35 behind:36 synced:37)
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_skew.py ${name}
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain ${domain})
   set_tests_properties(e2e_skew_${name} PROPERTIES LABELS "dds;e2e;multihost;skew"
-                       TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+                       TIMEOUT 300 PROCESSORS 1 SKIP_RETURN_CODE 77)
 endforeach()

@@ -27,9 +27,9 @@ if(UUV_BUILD_DDS)
   set(_ident_e2e_domain 200)
   foreach(case commission_seamor commission_bluerov2 commission_bluerov2_heavy refuse_hold)
     add_test(NAME ident_e2e_${case}
-             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_commission.py ${case}
+             COMMAND ${UUV_NETNS_RUN} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_commission.py ${case}
                      --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain ${_ident_e2e_domain})
-    set_tests_properties(ident_e2e_${case} PROPERTIES LABELS "ident;e2e" TIMEOUT 900 RUN_SERIAL TRUE)
+    set_tests_properties(ident_e2e_${case} PROPERTIES LABELS "ident;e2e" TIMEOUT 900 ${UUV_DDS_ISOLATION})
     math(EXPR _ident_e2e_domain "${_ident_e2e_domain} + 1")
   endforeach()
 endif()

@@ -65,6 +65,6 @@ set_target_properties(uuv_cyclone_client PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${C
 # driving a goal to REACHED (tests/interop/interop.py). Domains 160-179 belong to this file.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME interop_cyclone_goal
-         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/interop.py cyclone_goal
+         COMMAND ${UUV_NETNS_RUN} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/interop.py cyclone_goal
                  --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 160)
-set_tests_properties(interop_cyclone_goal PROPERTIES LABELS "dds;e2e" TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(interop_cyclone_goal PROPERTIES LABELS "dds;e2e" TIMEOUT 300 ${UUV_DDS_ISOLATION})

@@ -23,7 +23,7 @@ foreach(_case secured_default refuses opt_out bad_values)
 endforeach()
 if(UUV_BUILD_DDS)
   add_test(NAME security_launch_service_open
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/launch_security.py service_open
+           COMMAND ${UUV_NETNS_RUN} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/launch_security.py service_open
                    --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR}
                    --work ${CMAKE_CURRENT_BINARY_DIR}/launch_service_open --domain 226)
   set_tests_properties(security_launch_service_open PROPERTIES LABELS "security;launch;dds" TIMEOUT 120
@@ -52,11 +52,11 @@ if(UUV_BUILD_DDS)
   while(_uuv_sec_cases)
     list(POP_FRONT _uuv_sec_cases _case _domain)
     add_test(NAME security_${_case}
-             COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_secure.py ${_case}
+             COMMAND ${UUV_NETNS_RUN} ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/e2e_secure.py ${_case}
                      --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR}
                      --work ${CMAKE_CURRENT_BINARY_DIR}/${_case} --domain ${_domain})
     set_tests_properties(security_${_case} PROPERTIES LABELS "security;dds;e2e" TIMEOUT 600
-                         RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+                         ${UUV_DDS_ISOLATION} SKIP_RETURN_CODE 77)
   endwhile()
 endif()
 
