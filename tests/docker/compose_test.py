@@ -47,10 +47,10 @@ SKIP = 77
 # against the plan) within LEG_BOUND_HIL_M (the issue's 5 mm) and the planner's figure (on the
 # estimate, with the filter's noise) within EST_LEG_BOUND_HIL_M, judged only while the loop
 # kept real time (the summaries of the emulator and the depth sensor: no plant step / tick
-# more than 10 ms late), else only LOOSE_BOUND_HIL_M, said so.
+# more than 10 ms late); when it did not, the late steps are reported, every other check is
+# made, and the test exits 77 (skipped) with that reason: never a looser bound in their place.
 LEG_BOUND_HIL_M = float(os.environ.get("UUV_HIL_LEG_BOUND_M", "0.005"))
 EST_LEG_BOUND_HIL_M = float(os.environ.get("UUV_HIL_EST_LEG_BOUND_M", "0.008"))
-LOOSE_BOUND_HIL_M = 0.3
 REALTIME_OVERRUNS = 0
 ENGINE_SOCK = "/run/uuv-docker/docker.sock"
 
@@ -177,8 +177,8 @@ def late_steps(up_log):
 
 
 def check_report(rec_dir, profile, hil_bound=EST_LEG_BOUND_HIL_M):
-    """Every leg done; hil: the planner's figure (on the estimate) within hil_bound. Returns
-    the worst leg's figure and the legs."""
+    """Every leg done; hil: the planner's figure (on the estimate) within hil_bound (None: not
+    judged). Returns the worst leg's figure and the legs."""
     with open(os.path.join(rec_dir, "mission_report.json")) as f:
         rep = json.load(f)
     worst = 0.0
@@ -187,14 +187,15 @@ def check_report(rec_dir, profile, hil_bound=EST_LEG_BOUND_HIL_M):
         log(f"    leg {i + 1}: max |z - setpoint| {leg['max_depth_err_m'] * 1e3:.2f} mm (planner, on the estimate), "
             f"done {leg['done']}")
         check(leg["done"], f"{profile}: leg {i + 1} done")
-        if profile == "hil":
+        if profile == "hil" and hil_bound is not None:
             check(leg["max_depth_err_m"] <= hil_bound, f"hil: leg {i + 1}, planner's figure within {hil_bound * 1e3:.0f} mm")
     return worst, rep["legs"]
 
 
 def check_truth(env, image, rec_dir, mcap, legs, bound):
     """hil: each leg's TRUE tracking error (hil_trace.csv, the water, against the recorded
-    setpoints; uuv_bag export in the image) within bound. Returns the worst."""
+    setpoints; uuv_bag export in the image) within bound (None: not judged, only matched).
+    Returns the worst."""
     out = os.path.join(rec_dir, "export")
     os.makedirs(out, exist_ok=True)
     os.chmod(out, 0o777)  # the image's user writes here
@@ -211,8 +212,9 @@ def check_truth(env, image, rec_dir, mcap, legs, bound):
     log("    true tracking error per leg (the emulator's depth against the plan): " +
         " / ".join("-" if e is None else f"{e * 1e3:.2f}" for e in errs) + " mm")
     for i, e in enumerate(errs):
-        check(e is not None and e <= bound, f"hil: leg {i + 1} true tracking error "
-              f"{'-' if e is None else round(e * 1e3, 2)} mm within {bound * 1e3:.0f} mm")
+        check(e is not None, f"hil: leg {i + 1}: states matched to the plant trace")
+        if bound is not None:
+            check(e <= bound, f"hil: leg {i + 1} true tracking error {e * 1e3:.2f} mm within {bound * 1e3:.0f} mm")
     return max(errs)
 
 
@@ -293,10 +295,12 @@ def run_profile(args, env, dc, src, image, profile, domain, tmp, keystore):
                                stdout=out, stderr=subprocess.STDOUT, env=penv, timeout=120)
             figures["late_steps"] = late_steps(svc_log)
             if figures["late_steps"] > REALTIME_OVERRUNS:
-                bound = est_bound = LOOSE_BOUND_HIL_M
-                log(f"  hil: {figures['late_steps']} emulator steps / depth-sensor ticks > 10 ms late: real time NOT "
-                    f"kept (machine loaded); {LEG_BOUND_HIL_M * 1e3:.0f} / {EST_LEG_BOUND_HIL_M * 1e3:.0f} mm not "
-                    f"judged, only {bound * 1e3:.0f} mm")
+                bound = est_bound = None
+                figures["not_judged"] = (
+                    f"hil: {figures['late_steps']} emulator plant steps / depth-sensor ticks more than 10 ms late: "
+                    f"real time was not kept, the {LEG_BOUND_HIL_M * 1e3:.0f} mm true and "
+                    f"{EST_LEG_BOUND_HIL_M * 1e3:.0f} mm planner's per-leg bounds were not judged")
+                log("  " + figures["not_judged"])
             else:
                 log("  hil: real time kept (no emulator step, no depth-sensor tick > 10 ms late)")
         worst, legs = check_report(rec_dir, profile, est_bound)
@@ -379,9 +383,13 @@ def main():
             with open(args.json, "w") as f:
                 json.dump(figures, f, indent=1)
     log("figures: " + json.dumps(figures))
-    log("PASSED compose-test")
     if not args.keep:
         shutil.rmtree(tmp, ignore_errors=True)
+    not_judged = [p["not_judged"] for p in figures["profiles"] if p.get("not_judged")]
+    if not_judged:
+        log("SKIPPED: every other check passed, but " + "; ".join(not_judged))
+        return SKIP
+    log("PASSED compose-test")
     return 0
 
 

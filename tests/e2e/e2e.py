@@ -690,7 +690,17 @@ def bad_goals(args, tmp):
         for gid, depth, extra, needle in bad:
             rc, out = send("--depth", depth, "--goal-id", str(gid), *extra)
             check(rc == 3, f"goal depth={depth} {' '.join(extra)}: uuv_goal exit {rc} (3 = rejected): {out}")
-        time.sleep(6.0)
+        bad_ids = {gid for gid, _, _, _ in bad}
+
+        def settled(rs):
+            ids = {int(r["goal_id"]) for r in rs}
+            reached = any(int(r["goal_id"]) == 1 and r["state"] == "REACHED" for r in rs)
+            return bad_ids <= ids and reached
+
+        # Every rejection recorded and the accepted goal reached; then 1 s more of holding, so
+        # that a late effect of a bad goal would still show in the trace.
+        rec.wait_rows("uuv/goal_status", settled, 30, "every bad goal's status recorded and goal 1 REACHED")
+        time.sleep(1.0)
         rec.stop()
     finally:
         s.stop_all()
