@@ -1,5 +1,12 @@
 # Every executable of the stack lands in <build>/bin, where uuv_launch looks for them.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The vehicle side's config parsers (the thruster driver's and the depth sensor's files),
+# compiled once for the two services, the emulator, the tests and the fuzz replays.
+add_library(uuv_hw_config STATIC thruster_driver/driver_config.cpp depth_sensor/sensor_config.cpp)
+target_include_directories(uuv_hw_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/thruster_driver
+                                                ${CMAKE_CURRENT_SOURCE_DIR}/depth_sensor)
+target_link_libraries(uuv_hw_config PUBLIC uuv::config uuv::vehicle)
+target_compile_options(uuv_hw_config PRIVATE ${UUV_WARNINGS})
 add_subdirectory(design)
 add_subdirectory(ident)
 add_subdirectory(launch)

@@ -6,8 +6,7 @@ endif()
 # filter), replacing the plant simulator's sensor side on the vehicle.
 add_executable(uuv_depth_sensor
   main.cpp
-  sensor_config.cpp
   sources.cpp
 )
-target_link_libraries(uuv_depth_sensor PRIVATE uuv::service uuv::vehicle uuv_serial_port)
+target_link_libraries(uuv_depth_sensor PRIVATE uuv::service uuv::vehicle uuv_serial_port uuv_hw_config)
 target_compile_options(uuv_depth_sensor PRIVATE ${UUV_WARNINGS})

@@ -10,7 +10,6 @@ add_executable(uuv_thruster_driver
   driver_options.cpp
   backend.cpp
   pwm_backends.cpp
-  driver_config.cpp
 )
-target_link_libraries(uuv_thruster_driver PRIVATE uuv::service uuv::vehicle uuv_serial_port)
+target_link_libraries(uuv_thruster_driver PRIVATE uuv::service uuv::vehicle uuv_serial_port uuv_hw_config)
 target_compile_options(uuv_thruster_driver PRIVATE ${UUV_WARNINGS})

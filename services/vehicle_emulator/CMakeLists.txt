@@ -6,12 +6,8 @@
 add_executable(uuv_vehicle_emulator
   main.cpp
   pty_device.cpp
-  ${PROJECT_SOURCE_DIR}/services/thruster_driver/driver_config.cpp
-  ${PROJECT_SOURCE_DIR}/services/depth_sensor/sensor_config.cpp
 )
-target_include_directories(uuv_vehicle_emulator PRIVATE
-  ${PROJECT_SOURCE_DIR}/services/thruster_driver ${PROJECT_SOURCE_DIR}/services/depth_sensor)
-target_link_libraries(uuv_vehicle_emulator PRIVATE uuv::service uuv::vehicle uuv::ident uuv::config)
+target_link_libraries(uuv_vehicle_emulator PRIVATE uuv::service uuv::vehicle uuv::ident uuv::config uuv_hw_config)
 target_compile_options(uuv_vehicle_emulator PRIVATE ${UUV_WARNINGS})
 add_dependencies(uuv_vehicle_emulator uuv_share)  # default --driver-config / --sensor-config
 

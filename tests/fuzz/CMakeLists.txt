@@ -8,18 +8,15 @@
 #    (CMAKE_CXX_FLAGS from the Makefile).
 option(UUV_FUZZ "Build the libFuzzer targets (clang; make fuzz)" OFF)
 
-set(_drv ${PROJECT_SOURCE_DIR}/services/thruster_driver)
-set(_sen ${PROJECT_SOURCE_DIR}/services/depth_sensor)
 # target -> extra sources / libraries
 set(UUV_FUZZ_TARGETS vehicle_yaml mission_yaml launch_yaml driver_config sensor_config line_protocol
     mcap_reader idl_cdr cdr_stack)
-set(_src_driver_config ${_drv}/driver_config.cpp)
-set(_inc_driver_config ${_drv})
-set(_src_sensor_config ${_sen}/sensor_config.cpp)
-set(_inc_sensor_config ${_sen})
-foreach(t vehicle_yaml mission_yaml launch_yaml driver_config sensor_config)
+foreach(t vehicle_yaml mission_yaml launch_yaml)
   set(_lib_${t} uuv::config uuv::vehicle)
 endforeach()
+# The parsers of services/thruster_driver and services/depth_sensor (services/CMakeLists.txt).
+set(_lib_driver_config uuv_hw_config)
+set(_lib_sensor_config uuv_hw_config)
 set(_lib_line_protocol uuv::vehicle)
 foreach(t mcap_reader idl_cdr cdr_stack)
   set(_lib_${t} uuv::mcap)

@@ -8,12 +8,8 @@ uuv_add_test(test_vehicle
   LABELS vehicle)
 uuv_add_test(test_vehicle_configs
   SOURCES test_vehicle_configs.cpp
-          ${PROJECT_SOURCE_DIR}/services/thruster_driver/driver_config.cpp
-          ${PROJECT_SOURCE_DIR}/services/depth_sensor/sensor_config.cpp
-  LIBS uuv::vehicle uuv::config
+  LIBS uuv::vehicle uuv::config uuv_hw_config
   LABELS vehicle)
-target_include_directories(test_vehicle_configs PRIVATE
-  ${PROJECT_SOURCE_DIR}/services/thruster_driver ${PROJECT_SOURCE_DIR}/services/depth_sensor)
 
 if(UUV_BUILD_DDS)
   add_executable(uuv_thrust_source thrust_source.cpp)
