@@ -24,8 +24,11 @@ add_subdirectory(services)
 # Installation (`cmake --install build --prefix P`): the programs in P/bin, the data files in
 # P/share/uuv, where every program looks for its defaults (uuv/config/default_files.hpp;
 # the build tree has the same layout: build/bin + build/share/uuv, target uuv_share).
+# Every program a shipped launch file starts (configs/launch/*.yaml: hil.yaml runs the
+# emulator and uuv_wait_device) is installed.
 set(UUV_PROGRAMS uuv_design uuv_launch uuv_goal uuv_mission_planner uuv_trajectory_generator
-    uuv_controller uuv_thruster_driver uuv_plant_simulator uuv_depth_sensor uuv_bag)
+    uuv_controller uuv_thruster_driver uuv_plant_simulator uuv_depth_sensor uuv_bag
+    uuv_vehicle_emulator uuv_wait_device uuv_ident)
 foreach(t ${UUV_PROGRAMS})
   if(TARGET ${t})
     install(TARGETS ${t} RUNTIME DESTINATION bin)
@@ -46,3 +49,6 @@ endif()
 if(UUV_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(${PROJECT_SOURCE_DIR}/cmake/UuvPch.cmake)
+uuv_apply_pch()

@@ -114,5 +114,8 @@ function(uuv_generate_idl)
   # The generated .cxx include their own headers flat ("DepthGoal.h").
   target_include_directories(${G_TARGET} PRIVATE "${gen_dir}")
   target_link_libraries(${G_TARGET} PUBLIC fastrtps fastcdr)
-  set_target_properties(${G_TARGET} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  # One translation unit for all the generated sources: each of them parses the same Fast
+  # DDS / Fast CDR headers, which is nearly all of its compile time.
+  set_target_properties(${G_TARGET} PROPERTIES POSITION_INDEPENDENT_CODE ON UNITY_BUILD ON
+                                               UNITY_BUILD_BATCH_SIZE 0)
 endfunction()

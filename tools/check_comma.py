@@ -76,11 +76,17 @@ def clang_command(entry, clang):
         args = shlex.split(entry["command"])
     result = [clang, "-fsyntax-only", "-Wno-everything", "-Wcomma"]
     skip_next = False
-    for arg in args[1:]:
+    rest = args[1:]
+    for i, arg in enumerate(rest):
         if skip_next:
             skip_next = False
             continue
         if arg == "-o":
+            skip_next = True
+            continue
+        # CMake's precompiled header (cmake/UuvPch.cmake) is GCC's: clang parses the
+        # translation unit's own includes instead.
+        if arg == "-include" and i + 1 < len(rest) and rest[i + 1].endswith("cmake_pch.hxx"):
             skip_next = True
             continue
         if arg == "-c" or (arg.startswith("-W") and not arg.startswith("-Wl,")):

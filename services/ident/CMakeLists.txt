@@ -13,3 +13,4 @@ target_compile_options(uuv_ident PRIVATE ${UUV_WARNINGS})
 configure_file(${PROJECT_SOURCE_DIR}/tools/ident/uuv_ident_plot.py ${CMAKE_BINARY_DIR}/bin/uuv_ident_plot
                COPYONLY FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ
                GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+install(PROGRAMS ${CMAKE_BINARY_DIR}/bin/uuv_ident_plot DESTINATION bin)
