@@ -5,9 +5,13 @@
 # uuv::dds or uuv::service directly (REUSE_FROM: same compiler flags, so the
 # same .gch).
 #
-# -DUUV_PCH=OFF builds without (the headers are still included by the sources: the code
-# never depends on the precompiled header for correctness).
-option(UUV_PCH "Precompile the Fast DDS / spdlog / nlohmann / CLI11 headers" ON)
+# Off by default: with GCC 12 at -O2 -g the cost of these headers is mostly code generation
+# (CLI11's namespace-scope validator objects are compiled in every translation unit that sees
+# them), which a precompiled header does not save; forced into every user, the header makes
+# the translation units that never included CLI11 or nlohmann several times slower (measured:
+# tests/dds/test_signals.cpp 2.3 -> 14 s of CPU). -DUUV_PCH=ON builds with it (the sources
+# include everything they use: the code never depends on the precompiled header).
+option(UUV_PCH "Precompile the Fast DDS / spdlog / nlohmann / CLI11 headers" OFF)
 
 set(UUV_PCH_DDS_HEADERS
   <algorithm> <array> <chrono> <cmath> <cstdint> <functional> <map> <memory> <mutex>
