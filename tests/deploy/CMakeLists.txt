@@ -11,7 +11,10 @@ foreach(entry ${UUV_DEPLOY_CASES})
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain ${domain})
   set_tests_properties(deploy_${name} PROPERTIES LABELS "deploy" TIMEOUT 400 SKIP_RETURN_CODE 77)
 endforeach()
-# The cases that run services are real time: not next to another stack on the 2 cores.
+# compose and dockerfile are CPU-bound (docker-compose config, ldd and dpkg -S over every
+# program): a core each.
+set_tests_properties(deploy_compose deploy_dockerfile PROPERTIES ${UUV_TEST_CORE})
+# The cases that run services are real time: each in its own network namespace.
 set_tests_properties(deploy_launch_vehicle deploy_launch_split PROPERTIES ${UUV_DDS_ISOLATION} LABELS "deploy;dds")
 # `cmake --install` to a temporary prefix; the programs run from it with the source and build
 # trees hidden (tests/deploy/install_test.py). Runs after the build, reads nothing of it but
