@@ -32,7 +32,7 @@ def main():
             status = "failed"
         elif tc.find("skipped") is not None:
             status = "skipped"
-        cases.append((seconds, tc.get("name", "?"), status or "run"))
+        cases.append((seconds, tc.get("name", "?"), "passed" if status in ("", "run") else status))
     cases.sort(reverse=True)
     total = sum(c[0] for c in cases)
     print(f"The {min(a.n, len(cases))} slowest of {len(cases)} tests ({total:.0f} s of test time in all):")
