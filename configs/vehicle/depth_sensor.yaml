@@ -1,4 +1,4 @@
-# uuv_depth_sensor --sensor-config (services/depth_sensor/sensor_config.hpp). SI units.
+# uuv_depth_sensor --sensor-config (common/config/include/uuv/config/sensor_config.hpp). SI units.
 # Pressure -> depth: z = (p - surface_pressure) / (density * gravity), z positive down.
 fluid:
   density: 1025.0            # [kg/m^3] sea water (fresh water ~997)

@@ -1,4 +1,4 @@
-# uuv_thruster_driver --driver-config (services/thruster_driver/driver_config.hpp).
+# uuv_thruster_driver --driver-config (common/config/include/uuv/config/driver_config.hpp).
 # Two vertical Blue Robotics T200 thrusters on ESCs; heave force positive DOWN (+z).
 
 # Force -> pulse width. APPROXIMATION of the T200's published performance chart at 16 V

@@ -37,6 +37,11 @@ class Failure(Exception):
     pass
 
 
+class Skip(Exception):
+    """The case could not judge what it checks here (the reason says why): exit 77, which
+    ctest reports as skipped (SKIP_RETURN_CODE 77), never as passed."""
+
+
 def check(cond, msg):
     if not cond:
         raise Failure(msg)
@@ -640,9 +645,13 @@ def restart_controller_repeatedly(args, tmp):
         s.start("controller", "uuv_controller")
         s.start("trajectory_generator", "uuv_trajectory_generator")
         s.start("mission_planner", "uuv_mission_planner", ["--mission", m])
-        before = rec.wait_rows("uuv/thrust_command", tracking, 30, "controller TRACKING before the first kill")
-        check(tracking(before), f"controller tracking before the first kill "
-                                f"({sum(r['mode'] == 'TRACKING' for r in before)} recorded TRACKING commands)")
+        rows = rec.wait_rows("uuv/thrust_command", lambda rs: sum(r["mode"] == "TRACKING" for r in rs) >= 10,
+                             30, "10 TRACKING commands before the first kill")
+        first = [r for r in rows if r["mode"] == "TRACKING"]
+        forces = [float(r["heave_force_n"]) for r in first]
+        check(all(math.isfinite(f) for f in forces) and any(f != 0.0 for f in forces),
+              f"controller tracking before the first kill: {len(first)} recorded TRACKING commands, "
+              f"finite, not all 0 N (heave {min(forces):.1f} .. {max(forces):.1f} N)")
         for i in range(cycles):
             s.kill("controller")
             time.sleep(0.3)
@@ -689,7 +698,17 @@ def bad_goals(args, tmp):
         for gid, depth, extra, needle in bad:
             rc, out = send("--depth", depth, "--goal-id", str(gid), *extra)
             check(rc == 3, f"goal depth={depth} {' '.join(extra)}: uuv_goal exit {rc} (3 = rejected): {out}")
-        time.sleep(6.0)
+        bad_ids = {gid for gid, _, _, _ in bad}
+
+        def settled(rs):
+            ids = {int(r["goal_id"]) for r in rs}
+            reached = any(int(r["goal_id"]) == 1 and r["state"] == "REACHED" for r in rs)
+            return bad_ids <= ids and reached
+
+        # Every rejection recorded and the accepted goal reached; then 1 s more of holding, so
+        # that a late effect of a bad goal would still show in the trace.
+        rec.wait_rows("uuv/goal_status", settled, 30, "every bad goal's status recorded and goal 1 REACHED")
+        time.sleep(1.0)
         rec.stop()
     finally:
         s.stop_all()
@@ -753,6 +772,9 @@ def run_cases(cases, prefix, extra_args=()):
     except Failure as e:
         print(f"FAILED: {e}\n(logs and files kept in {tmp})")
         return 1
+    except Skip as e:
+        print(f"SKIPPED: {e}\n(logs and files kept in {tmp})")
+        return 77
     print(f"PASSED {args.case}")
     if not args.keep:
         subprocess.run(["rm", "-rf", tmp])
