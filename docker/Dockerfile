@@ -19,6 +19,7 @@ RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       cmake g++ make pkg-config libeigen3-dev libyaml-cpp-dev libcli11-dev \
       libspdlog-dev libfmt-dev libzstd-dev libfastrtps-dev libfastcdr-dev fastddsgen nlohmann-json3-dev \
+      libboost-dev \
  && cd /tmp && apt-get download fastdds-tools && dpkg-deb -x fastdds-tools_*.deb /opt/fastdds-tools \
  && rm -rf /var/lib/apt/lists/* /tmp/fastdds-tools_*.deb
 WORKDIR /opt/uuv

@@ -30,8 +30,11 @@ if(TARGET uuv_bridge AND UUV_NODE)
             ${CMAKE_CURRENT_SOURCE_DIR}/run_node.sh ${UUV_NODE} bridge_test.mjs
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 190
             --work ${CMAKE_CURRENT_BINARY_DIR}/foxglove_client)
+  # Each in a network namespace of its own (run_isolated.sh), so they run beside the other
+  # cases: a lockstep stack or a browser is CPU-bound (UUV_TEST_CORE slots), a realtime stack
+  # takes one slot; without namespaces they share the host network one at a time.
   set_tests_properties(bridge_foxglove_client PROPERTIES LABELS "bridge;dds" TIMEOUT 400
-                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+                       SKIP_RETURN_CODE 77 ${UUV_DDS_ISOLATION} ${UUV_TEST_CORE})
   # The same on the realtime stack (the wall clock as stack time).
   add_test(NAME bridge_foxglove_client_realtime
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_isolated.sh bridge_rt
@@ -39,7 +42,7 @@ if(TARGET uuv_bridge AND UUV_NODE)
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 192 --clock realtime
             --work ${CMAKE_CURRENT_BINARY_DIR}/foxglove_client_realtime)
   set_tests_properties(bridge_foxglove_client_realtime PROPERTIES LABELS "bridge;dds" TIMEOUT 400
-                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+                       SKIP_RETURN_CODE 77 ${UUV_DDS_ISOLATION})
   # Secured (DDS-Security, a fresh keystore): the bridge authenticates as `bridge`, reads
   # everything and publishes goals (configs/security/policy.yaml).
   add_test(NAME bridge_foxglove_client_secure
@@ -48,7 +51,7 @@ if(TARGET uuv_bridge AND UUV_NODE)
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 193 --secure
             --stall-seconds 10 --work ${CMAKE_CURRENT_BINARY_DIR}/foxglove_client_secure)
   set_tests_properties(bridge_foxglove_client_secure PROPERTIES LABELS "bridge;dds;security"
-                       TIMEOUT 400 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+                       TIMEOUT 400 SKIP_RETURN_CODE 77 ${UUV_DDS_ISOLATION} ${UUV_TEST_CORE})
   # The console in Debian's chromium (headless, playwright-core); skipped without chromium.
   # Its screenshot: <build>/tests/bridge/console/console.png.
   add_test(NAME bridge_console_browser
@@ -57,5 +60,5 @@ if(TARGET uuv_bridge AND UUV_NODE)
             --bin ${CMAKE_BINARY_DIR}/bin --repo ${PROJECT_SOURCE_DIR} --domain 191
             --work ${CMAKE_CURRENT_BINARY_DIR}/console)
   set_tests_properties(bridge_console_browser PROPERTIES LABELS "bridge;dds" TIMEOUT 400
-                       SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+                       SKIP_RETURN_CODE 77 ${UUV_DDS_ISOLATION} ${UUV_TEST_CORE})
 endif()

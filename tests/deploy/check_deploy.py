@@ -328,6 +328,7 @@ TEST_ONLY = {"libgtest-dev", "libgmock-dev", "libbenchmark-dev", "python3", "pyt
              "fastdds-tools", "iproute2", "procps", "docker-compose",
              "faketime",  # the skewed-clock tests (tests/e2e/e2e_skew.py)
              "tcpdump",  # the packet capture of the secured run (tests/security)
+             "chromium",  # the bridge console's browser test (tests/bridge)
              "cyclonedds-dev", "cyclonedds-tools",  # the Cyclone DDS interop test (tests/interop)
              "clang", "clang-format"}  # the lint tests (tools/check_comma.py, check_format.py)
 
