@@ -45,9 +45,12 @@ configure: deps
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)
 
-# ctest slots: 3 per core (cmake/UuvTestIsolation.cmake: a real-time stack takes 1, a CPU-bound
-# test 3); the 10 slowest tests are printed at the end, whatever the outcome.
-TEST_SLOTS ?= $(shell echo $$((3 * $$(nproc))))
+# ctest slots: 2 per core (cmake/UuvTestIsolation.cmake: a real-time stack takes 1, a CPU-bound
+# test 3): a CPU-bound test runs beside one real-time stack, or four stacks run at once. Three
+# per core was faster but loaded the real-time stacks enough to miss deadlines, and a deadline
+# miss is what the controller's intermittent freeze follows. The 10 slowest tests are printed
+# at the end, whatever the outcome.
+TEST_SLOTS ?= $(shell echo $$((2 * $$(nproc))))
 test: build
 	@rc=0; ctest --test-dir $(BUILD) --output-on-failure -j$(TEST_SLOTS) --timeout 600 \
 	  --output-junit $(abspath $(BUILD))/Testing/ctest.xml || rc=$$?; \

@@ -9,7 +9,7 @@
 # Use: add_test(NAME n COMMAND ${UUV_NETNS_RUN} prog args...) and
 #      set_tests_properties(n PROPERTIES ${UUV_DDS_ISOLATION} ...)
 #
-# Slots (ctest PROCESSORS): `make test` runs ctest with 3 slots per core (-j 3*nproc). A stack
+# Slots (ctest PROCESSORS): `make test` runs ctest with 2 slots per core (-j 2*nproc). A stack
 # running in real time takes 1 slot (measured: 0.06-0.18 s of CPU per s of wall for a whole
 # e2e case, stack and harness), a CPU-bound test a whole core, UUV_TEST_CORE = 3 slots, and a
 # test that saturates the machine on purpose or builds (the lockstep-under-load case, the
