@@ -11,11 +11,11 @@
 #
 # Slots (ctest PROCESSORS): `make test` runs ctest with 2 slots per core (-j 2*nproc). A stack
 # running in real time takes 1 slot (measured: 0.06-0.18 s of CPU per s of wall for a whole
-# e2e case, stack and harness), a CPU-bound test a whole core, UUV_TEST_CORE = 3 slots, and a
-# test that saturates the machine on purpose or builds (the lockstep-under-load case, the
-# docker image, the -Wcomma lint) runs alone, UUV_TEST_ALONE (more than -j: ctest gives it all
-# slots). So at most two CPU-bound tests run at once, beside which real-time stacks still
-# find a free core, and never one next to a test that saturates both.
+# e2e case, stack and harness), a CPU-bound test UUV_TEST_CORE = 3 slots, and a test that
+# saturates the machine on purpose or builds (the lockstep-under-load case, the docker image,
+# the -Wcomma lint) runs alone, UUV_TEST_ALONE (more than -j: ctest gives it all slots). So on
+# two cores one CPU-bound test runs beside one real-time stack, or four stacks run at once, and
+# never one next to a test that saturates both.
 set(UUV_TEST_NETNS AUTO CACHE STRING "Run DDS test cases in their own network namespace (AUTO, ON, OFF)")
 set_property(CACHE UUV_TEST_NETNS PROPERTY STRINGS AUTO ON OFF)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
