@@ -36,6 +36,7 @@
 #include "uuv/dds/convert.hpp"
 #include "uuv/dds/participant.hpp"
 #include "uuv/dds/publisher.hpp"
+#include "uuv/dds/service_io.hpp"
 #include "uuv/dds/subscriber.hpp"
 #include "uuv/mcap/idl.hpp"
 #include "uuv/service/runtime.hpp"
@@ -156,24 +157,6 @@ class PlanBook {
   std::map<std::string, msg::DepthPlan> plans_;
 };
 
-struct Wake {
-  std::mutex mu;
-  std::condition_variable cv;
-  bool pending = false;
-  void notify() {
-    {
-      std::lock_guard<std::mutex> lock(mu);
-      pending = true;
-    }
-    cv.notify_one();
-  }
-  void wait(std::chrono::milliseconds timeout) {
-    std::unique_lock<std::mutex> lock(mu);
-    cv.wait_for(lock, timeout, [this] { return pending; });
-    pending = false;
-  }
-};
-
 class TapBase {
  public:
   virtual ~TapBase() = default;
@@ -195,7 +178,7 @@ template <class T>
 class Tap final : public TapBase {
  public:
   using Traits = dds::TopicTraits<T>;
-  Tap(dds::Participant& part, std::uint32_t channel_id, const TapEnv& env, Wake& wake)
+  Tap(dds::Participant& part, std::uint32_t channel_id, const TapEnv& env, dds::DataWakeup& wake)
       : channel_id_(channel_id),
         env_(env),
         reader_(part, options(), [&wake] { wake.notify(); }),
@@ -504,7 +487,7 @@ int run_bridge(service::Context& ctx, const Args& a) {
                 ctx.lockstep() ? "lockstep" : "realtime", so.read_token.empty() ? "none" : "set",
                 so.control_token.empty() ? "none" : "set");
 
-  Wake wake;
+  dds::DataWakeup wake;
   TapEnv env;
   env.server = &server;
   env.states = &states;
